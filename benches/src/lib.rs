@@ -1,0 +1,1 @@
+//! criterion benches of every method on the shared scenarios live in `benches/`.

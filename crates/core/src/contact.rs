@@ -1,0 +1,406 @@
+//! Contacts, the four contact models and their exact friction cones (eq. 1, 5, 6).
+
+use crate::CoreError;
+use nalgebra::{Matrix6x4, Vector3};
+
+/// A 3-vector in the object frame (mm for positions).
+pub type Vec3 = Vector3<f64>;
+
+/// A contact force `[f_n, f_o, f_t, f_s]` in the contact's `{n, o, t}` frame (eq. 1), in N and N mm.
+///
+/// Components a model does not transmit are zero: a frictionless contact uses `f_n` only, a hard
+/// finger `f_n, f_o, f_t`.
+pub type ContactForce = [f64; 4];
+
+/// The contact model: which components a contact transmits and its exact friction cone.
+///
+/// Build with the validating constructors ([`Model::point`], ...) or check an enum literal with
+/// [`Model::validate`]; [`Contact::new`] validates its model either way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Model {
+    /// Frictionless point contact: `f = [f_n]`, `f_n >= 0`.
+    Frictionless,
+    /// Hard finger (point contact with friction): `f_n >= sqrt(f_o^2 + f_t^2) / mu`.
+    Point {
+        /// Coulomb friction coefficient (dimensionless).
+        mu: f64,
+    },
+    /// Soft finger, linear model, eq. (5): `f_n >= sqrt(f_o^2 + f_t^2) / mu + |f_s| / mu_s`.
+    SoftLinear {
+        /// Coulomb friction coefficient (dimensionless).
+        mu: f64,
+        /// Spin friction coefficient `mu_s` (mm).
+        mu_s: f64,
+    },
+    /// Soft finger, elliptical model, eq. (6): `f_n >= sqrt((f_o^2 + f_t^2) / mu^2 + f_s^2 / mu_s'^2)`.
+    SoftElliptic {
+        /// Coulomb friction coefficient (dimensionless).
+        mu: f64,
+        /// Spin friction coefficient `mu_s'` (mm).
+        mu_s: f64,
+    },
+}
+
+fn positive(field: &'static str, value: f64) -> Result<f64, CoreError> {
+    if !value.is_finite() {
+        Err(CoreError::NonFinite { field, value })
+    } else if value <= 0.0 {
+        Err(CoreError::NonPositive { field, value })
+    } else {
+        Ok(value)
+    }
+}
+
+impl Model {
+    /// A hard finger with friction `mu > 0`.
+    pub fn point(mu: f64) -> Result<Self, CoreError> {
+        Ok(Model::Point {
+            mu: positive("mu", mu)?,
+        })
+    }
+
+    /// A soft finger, linear model (5), with `mu > 0` and `mu_s > 0`.
+    pub fn soft_linear(mu: f64, mu_s: f64) -> Result<Self, CoreError> {
+        Ok(Model::SoftLinear {
+            mu: positive("mu", mu)?,
+            mu_s: positive("mu_s", mu_s)?,
+        })
+    }
+
+    /// A soft finger, elliptical model (6), with `mu > 0` and `mu_s' > 0`.
+    pub fn soft_elliptic(mu: f64, mu_s: f64) -> Result<Self, CoreError> {
+        Ok(Model::SoftElliptic {
+            mu: positive("mu", mu)?,
+            mu_s: positive("mu_s", mu_s)?,
+        })
+    }
+
+    /// Checks the parameters of a model built as an enum literal.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        match *self {
+            Model::Frictionless => Ok(()),
+            Model::Point { mu } => positive("mu", mu).map(|_| ()),
+            Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
+                positive("mu", mu)?;
+                positive("mu_s", mu_s).map(|_| ())
+            }
+        }
+    }
+
+    /// The name used in scenario files and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Frictionless => "frictionless",
+            Model::Point { .. } => "point",
+            Model::SoftLinear { .. } => "soft-linear",
+            Model::SoftElliptic { .. } => "soft-elliptic",
+        }
+    }
+
+    /// How many force components the model transmits: 1, 3, 4 or 4.
+    pub fn dim(&self) -> usize {
+        match self {
+            Model::Frictionless => 1,
+            Model::Point { .. } => 3,
+            Model::SoftLinear { .. } | Model::SoftElliptic { .. } => 4,
+        }
+    }
+
+    /// `mu`, or `None` for a frictionless contact.
+    pub fn mu(&self) -> Option<f64> {
+        match *self {
+            Model::Frictionless => None,
+            Model::Point { mu } | Model::SoftLinear { mu, .. } | Model::SoftElliptic { mu, .. } => {
+                Some(mu)
+            }
+        }
+    }
+
+    /// `mu_s` (or `mu_s'`), or `None` for a model without spin friction.
+    pub fn mu_s(&self) -> Option<f64> {
+        match *self {
+            Model::SoftLinear { mu_s, .. } | Model::SoftElliptic { mu_s, .. } => Some(mu_s),
+            _ => None,
+        }
+    }
+
+    /// The signed margin of `f` in the model's exact cone, in units of normal force (N).
+    ///
+    /// Positive inside, zero on the boundary, negative outside:
+    /// - soft-linear, eq. (5): `f_n - sqrt(f_o^2 + f_t^2) / mu - |f_s| / mu_s`;
+    /// - soft-elliptic, eq. (6): `f_n - sqrt((f_o^2 + f_t^2) / mu^2 + f_s^2 / mu_s'^2)`;
+    /// - point: `f_n - sqrt(f_o^2 + f_t^2) / mu`;
+    /// - frictionless: `f_n`.
+    ///
+    /// A component the model cannot transmit, if non-zero, makes the margin at most minus its
+    /// magnitude (a frictionless contact's cone is the ray `f_n >= 0`, so its margin is never
+    /// positive when `f_o`, `f_t` or `f_s` is not zero).
+    pub fn cone_margin(&self, f: &ContactForce) -> f64 {
+        let [f_n, f_o, f_t, f_s] = *f;
+        let tangential = f_o.hypot(f_t);
+        let (core, foreign) = match *self {
+            Model::Frictionless => (f_n, f_o.abs() + f_t.abs() + f_s.abs()),
+            Model::Point { mu } => (f_n - tangential / mu, f_s.abs()),
+            Model::SoftLinear { mu, mu_s } => (f_n - tangential / mu - f_s.abs() / mu_s, 0.0),
+            Model::SoftElliptic { mu, mu_s } => (f_n - (tangential / mu).hypot(f_s / mu_s), 0.0),
+        };
+        if foreign > 0.0 {
+            core.min(-foreign)
+        } else {
+            core
+        }
+    }
+
+    /// The size of `f` in units of normal force: `|f_n|` plus the friction components divided by
+    /// their coefficients. Scale for the tolerance of [`Model::contains`].
+    pub fn force_scale(&self, f: &ContactForce) -> f64 {
+        let [f_n, f_o, f_t, f_s] = *f;
+        let mu = self.mu().unwrap_or(1.0);
+        let mu_s = self.mu_s().unwrap_or(1.0);
+        f_n.abs() + f_o.hypot(f_t) / mu + f_s.abs() / mu_s
+    }
+
+    /// Exact cone membership with a relative tolerance: `margin >= -rel_tol * scale`, where
+    /// `scale` is the larger of [`Model::force_scale`] of `f` and `floor` (pass the problem's total
+    /// normal force so that a negligible contact is judged against the whole grasp).
+    pub fn contains(&self, f: &ContactForce, rel_tol: f64, floor: f64) -> bool {
+        let margin = self.cone_margin(f);
+        margin.is_finite() && margin >= -rel_tol * self.force_scale(f).max(floor)
+    }
+}
+
+/// One contact of a grasp: where it is, its local frame `{n, o, t}` and its model.
+///
+/// Built once by [`Contact::new`], which validates every number and orthonormalizes the frame, so
+/// the rest of the workspace never sees a degenerate contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    position: Vec3,
+    normal: Vec3,
+    o: Vec3,
+    t: Vec3,
+    model: Model,
+}
+
+fn finite3(field: &'static str, v: &Vec3) -> Result<(), CoreError> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(CoreError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// `v / |v|`, computed without overflow or underflow; `None` if `v` is zero.
+fn normalized(v: &Vec3) -> Option<Vec3> {
+    let m = v.amax();
+    if m == 0.0 || !m.is_finite() {
+        return None;
+    }
+    let scaled = v / m;
+    Some(scaled / scaled.norm())
+}
+
+impl Contact {
+    /// A contact at `position` (mm) with inward `normal` and optional first tangent `o`.
+    ///
+    /// The normal is normalized; the tangent is made orthogonal to it (Gram-Schmidt) and
+    /// normalized; without a tangent, `o` is the coordinate axis least aligned with `n` (the lowest
+    /// index on ties), projected. `t = n x o` completes the right-handed frame.
+    ///
+    /// Errors: a non-finite number, a zero normal or tangent, a tangent parallel to the normal
+    /// (its component orthogonal to `n` below `1e-9` of its length), an invalid model.
+    pub fn new(
+        position: Vec3,
+        normal: Vec3,
+        tangent: Option<Vec3>,
+        model: Model,
+    ) -> Result<Self, CoreError> {
+        finite3("position", &position)?;
+        finite3("normal", &normal)?;
+        model.validate()?;
+        let n = normalized(&normal).ok_or(CoreError::ZeroVector { field: "normal" })?;
+        let o = match tangent {
+            Some(tangent) => {
+                finite3("tangent", &tangent)?;
+                let dir = normalized(&tangent).ok_or(CoreError::ZeroVector { field: "tangent" })?;
+                let orth = dir - n * n.dot(&dir);
+                if orth.norm() < 1e-9 {
+                    return Err(CoreError::ParallelTangent);
+                }
+                orth.normalize()
+            }
+            None => {
+                let axis = (0..3)
+                    .min_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
+                    .unwrap_or(0);
+                let e = Vec3::ith(axis, 1.0);
+                (e - n * n.dot(&e)).normalize()
+            }
+        };
+        let t = n.cross(&o);
+        Ok(Contact {
+            position,
+            normal: n,
+            o,
+            t,
+            model,
+        })
+    }
+
+    /// The contact point `r_i` in the object frame (mm).
+    pub fn position(&self) -> &Vec3 {
+        &self.position
+    }
+    /// The unit inward normal `n_i`.
+    pub fn normal(&self) -> &Vec3 {
+        &self.normal
+    }
+    /// The unit tangent `o_i`.
+    pub fn o(&self) -> &Vec3 {
+        &self.o
+    }
+    /// The unit tangent `t_i = n_i x o_i`.
+    pub fn t(&self) -> &Vec3 {
+        &self.t
+    }
+    /// The contact model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Eq. (3): the contact grasp matrix `G_i` (6 x 4), `w_i = G_i f_i`,
+    /// `G_i = [n o t 0; r x n, r x o, r x t, n]`.
+    ///
+    /// All four columns are returned whatever the model; a model uses its first
+    /// [`Model::dim`] columns (the others multiply components that are zero).
+    pub fn grasp_matrix(&self) -> Matrix6x4<f64> {
+        let r = &self.position;
+        let mut g = Matrix6x4::zeros();
+        for (c, d) in [&self.normal, &self.o, &self.t].into_iter().enumerate() {
+            g.fixed_view_mut::<3, 1>(0, c).copy_from(d);
+            g.fixed_view_mut::<3, 1>(3, c).copy_from(&r.cross(d));
+        }
+        g.fixed_view_mut::<3, 1>(3, 3).copy_from(&self.normal);
+        g
+    }
+
+    /// `w_i = G_i f_i` without forming `G_i`: the wrench `[force; moment]` this contact applies
+    /// with force `f` (N, N mm).
+    pub fn wrench(&self, f: &ContactForce) -> [f64; 6] {
+        let force = self.normal * f[0] + self.o * f[1] + self.t * f[2];
+        let moment = self.position.cross(&force) + self.normal * f[3];
+        [force[0], force[1], force[2], moment[0], moment[1], moment[2]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_is_orthonormal_and_right_handed() {
+        let c = Contact::new(
+            Vec3::new(1.0, 2.0, 3.0),
+            Vec3::new(0.0, 3.0, 4.0),
+            Some(Vec3::new(1.0, 1.0, 0.0)),
+            Model::Frictionless,
+        )
+        .expect("valid contact");
+        assert!((c.normal().norm() - 1.0).abs() < 1e-15);
+        assert!((c.o().norm() - 1.0).abs() < 1e-15);
+        assert!(c.normal().dot(c.o()).abs() < 1e-15);
+        assert!((c.normal().cross(c.o()) - c.t()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn default_tangent_is_deterministic_and_orthogonal() {
+        for n in [Vec3::x(), Vec3::y(), Vec3::z(), Vec3::new(1.0, 1.0, 1.0)] {
+            let c = Contact::new(Vec3::zeros(), n, None, Model::Frictionless).expect("valid");
+            let d = Contact::new(Vec3::zeros(), n, None, Model::Frictionless).expect("valid");
+            assert_eq!(c, d);
+            assert!(c.normal().dot(c.o()).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn invalid_vectors_are_typed_errors() {
+        let m = Model::Frictionless;
+        let z = Vec3::zeros();
+        assert_eq!(
+            Contact::new(z, z, None, m),
+            Err(CoreError::ZeroVector { field: "normal" })
+        );
+        assert_eq!(
+            Contact::new(z, Vec3::x(), Some(z), m),
+            Err(CoreError::ZeroVector { field: "tangent" })
+        );
+        assert_eq!(
+            Contact::new(z, Vec3::x(), Some(Vec3::x() * -3.0), m),
+            Err(CoreError::ParallelTangent)
+        );
+        assert!(matches!(
+            Contact::new(Vec3::new(f64::NAN, 0.0, 0.0), Vec3::x(), None, m),
+            Err(CoreError::NonFinite {
+                field: "position",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Contact::new(z, Vec3::new(f64::INFINITY, 0.0, 0.0), None, m),
+            Err(CoreError::NonFinite { field: "normal", .. })
+        ));
+        // Huge but finite vectors normalize without overflow.
+        let c = Contact::new(z, Vec3::new(1e300, 1e300, 0.0), None, m).expect("finite");
+        assert!((c.normal().norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_friction_is_a_typed_error() {
+        assert_eq!(
+            Model::point(0.0),
+            Err(CoreError::NonPositive {
+                field: "mu",
+                value: 0.0
+            })
+        );
+        assert!(matches!(
+            Model::soft_linear(0.2, -1.0),
+            Err(CoreError::NonPositive { field: "mu_s", .. })
+        ));
+        assert!(matches!(
+            Model::soft_elliptic(f64::NAN, 1.0),
+            Err(CoreError::NonFinite { field: "mu", .. })
+        ));
+        let bad = Model::SoftLinear { mu: 0.2, mu_s: 0.0 };
+        assert!(Contact::new(Vec3::zeros(), Vec3::x(), None, bad).is_err());
+    }
+
+    #[test]
+    fn margins_of_each_model() {
+        let lin = Model::soft_linear(0.5, 2.0).expect("valid");
+        assert!((lin.cone_margin(&[1.0, 0.3, 0.4, 0.0]) - 0.0).abs() < 1e-15);
+        assert!((lin.cone_margin(&[1.0, 0.0, 0.0, 1.0]) - 0.5).abs() < 1e-15);
+        let ell = Model::soft_elliptic(0.5, 2.0).expect("valid");
+        assert!((ell.cone_margin(&[1.0, 0.0, 0.0, 2.0])).abs() < 1e-15);
+        let pt = Model::point(0.5).expect("valid");
+        assert!(pt.cone_margin(&[1.0, 0.0, 0.0, 0.1]) < 0.0);
+        assert_eq!(Model::Frictionless.cone_margin(&[2.0, 0.0, 0.0, 0.0]), 2.0);
+        assert!(Model::Frictionless.cone_margin(&[2.0, 1e-3, 0.0, 0.0]) < 0.0);
+    }
+
+    #[test]
+    fn wrench_equals_grasp_matrix_product() {
+        let c = Contact::new(
+            Vec3::new(16.0, -3.0, 105.0),
+            Vec3::new(-1.0, 0.2, 0.0),
+            Some(Vec3::z()),
+            Model::soft_linear(0.2, 0.4).expect("valid"),
+        )
+        .expect("valid");
+        let f = [2.0, 0.1, -0.3, 0.05];
+        let direct = c.wrench(&f);
+        let via_g = c.grasp_matrix() * nalgebra::Vector4::from(f);
+        for i in 0..6 {
+            assert!((direct[i] - via_g[i]).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The one trait every method implements, and what it returns.
+
+use crate::ContactForce;
+use nalgebra::Vector6;
+use thiserror::Error;
+
+/// A wrench `[fx, fy, fz, mx, my, mz]` in the object frame: N and N mm.
+pub type Wrench = Vector6<f64>;
+
+/// Work counters of one solve, the same for every method so that the study can compare them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Simplex pivots (basis or active-set changes).
+    pub pivots: u64,
+    /// Interior-point iterations.
+    pub iterations: u64,
+    /// Times the paper's Step 4 (eq. 20) gave a negative coefficient and was corrected.
+    pub step4_corrections: u64,
+}
+
+/// The least-`s` contact forces that balance one external wrench.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Distribution {
+    /// `s = sum_i f_in` (eq. 17), in N.
+    pub s: f64,
+    /// One force `[f_n, f_o, f_t, f_s]` per contact, in the contact's frame, zeros where the model
+    /// has no such component.
+    pub forces: Vec<ContactForce>,
+    /// What the solve cost.
+    pub counters: Counters,
+}
+
+/// Why a method returned no forces.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DistributeError {
+    /// No forces in the (linearized or exact) cones balance the wrench: principle (i) fails.
+    #[error("the wrench cannot be balanced by this grasp")]
+    Infeasible,
+    /// The wrench has a NaN or infinite component.
+    #[error("the wrench has a non-finite component")]
+    NonFiniteWrench,
+    /// The method stopped before converging.
+    #[error("{method}: no convergence: {detail}")]
+    NotConverged {
+        /// The method's name.
+        method: String,
+        /// What limit was hit.
+        detail: String,
+    },
+    /// The method failed for numerical reasons or its backend reported an error.
+    #[error("{method}: {detail}")]
+    Failed {
+        /// The method's name.
+        method: String,
+        /// The backend's message.
+        detail: String,
+    },
+}
+
+/// A method of force distribution, built once per grasp and asked for many wrenches.
+///
+/// Work that depends only on the grasp (and linearization) is done at construction; `&mut self`
+/// lets a method keep a warm start between consecutive wrenches of a trajectory.
+pub trait Distributor {
+    /// The method's name as reports print it.
+    fn name(&self) -> &str;
+    /// Least-`s` contact forces that balance `w_ext`, or why there are none.
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError>;
+}

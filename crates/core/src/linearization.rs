@@ -1,0 +1,139 @@
+//! The polyhedral linearization of the exact cones, eq. (9)-(10).
+
+use crate::{ContactForce, CoreError, Model};
+use std::f64::consts::PI;
+
+/// The most edges one contact may have; a larger `(J, K)` is refused at construction rather than
+/// exhausting memory later.
+pub const MAX_EDGES_PER_CONTACT: usize = 1 << 22;
+
+/// The linearization `{J, K}`: `J` points per latitude ring, `K` rings from the equator to a pole.
+///
+/// Validated at construction (`J >= 3`, `K >= 1`). `K` applies to soft-elliptic contacts only:
+/// soft-linear contacts always use `K = 1` (a larger `K` would put vertices outside the bicone
+/// `S_l`), hard fingers use the ring alone (`J` edges) and frictionless contacts their normal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Linearization {
+    j: usize,
+    k: usize,
+}
+
+impl Linearization {
+    /// `{J, K}` with `J >= 3`, `K >= 1`.
+    pub fn new(j: usize, k: usize) -> Result<Self, CoreError> {
+        if j < 3 {
+            return Err(CoreError::InvalidJ(j));
+        }
+        if k < 1 {
+            return Err(CoreError::InvalidK(k));
+        }
+        let edges = j
+            .checked_mul(2 * k - 1)
+            .and_then(|x| x.checked_add(2))
+            .unwrap_or(usize::MAX);
+        if edges > MAX_EDGES_PER_CONTACT {
+            return Err(CoreError::TooManyEdges {
+                j,
+                k,
+                edges,
+                limit: MAX_EDGES_PER_CONTACT,
+            });
+        }
+        Ok(Linearization { j, k })
+    }
+
+    /// `J`, points per ring.
+    pub fn j(&self) -> usize {
+        self.j
+    }
+
+    /// `K` as given (the elliptical model's).
+    pub fn k(&self) -> usize {
+        self.k
+    }
+
+    /// The `K` a contact of this model actually uses: `K` for soft-elliptic, 1 otherwise.
+    pub fn k_for(&self, model: &Model) -> usize {
+        match model {
+            Model::SoftElliptic { .. } => self.k,
+            _ => 1,
+        }
+    }
+
+    /// `l`, the number of edges of one contact: eq. (10) `2JK - J + 2` for soft contacts (with
+    /// `K = 1` for the linear model: `J + 2`), `J` for a hard finger, 1 for a frictionless one.
+    pub fn edges_per_contact(&self, model: &Model) -> usize {
+        match model {
+            Model::Frictionless => 1,
+            Model::Point { .. } => self.j,
+            Model::SoftLinear { .. } | Model::SoftElliptic { .. } => {
+                2 * self.j * self.k_for(model) - self.j + 2
+            }
+        }
+    }
+
+    /// The edges `s_j` (eq. 10) of one contact's linearized cone, each at `f_n = 1`.
+    ///
+    /// Eq. (9): `t_jk = [mu cos(2 pi j / J) cos(k pi / 2K), mu sin(2 pi j / J) cos(k pi / 2K),
+    /// mu_s sin(k pi / 2K)]`, `k = -K..K`, one point at each pole `k = +-K` (set exactly to
+    /// `[0, 0, +-mu_s]`), `J` points on every other ring. Every edge lies on the exact cone's
+    /// boundary, so the polytope is inscribed and every nonnegative combination is exactly feasible.
+    /// Order: the south pole, the rings from south to north (`j = 1..J` on each), the north pole.
+    pub fn edges(&self, model: &Model) -> Vec<ContactForce> {
+        let ring = |j: usize, scale: f64| -> (f64, f64) {
+            let a = 2.0 * PI * (j as f64) / (self.j as f64);
+            (scale * a.cos(), scale * a.sin())
+        };
+        match *model {
+            Model::Frictionless => vec![[1.0, 0.0, 0.0, 0.0]],
+            Model::Point { mu } => (1..=self.j)
+                .map(|j| {
+                    let (o, t) = ring(j, mu);
+                    [1.0, o, t, 0.0]
+                })
+                .collect(),
+            Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
+                let kk = self.k_for(model) as i64;
+                let mut out = Vec::with_capacity(self.edges_per_contact(model));
+                out.push([1.0, 0.0, 0.0, -mu_s]);
+                for k in (1 - kk)..kk {
+                    let lat = (k as f64) * PI / (2.0 * kk as f64);
+                    let (c, s) = (lat.cos(), lat.sin());
+                    for j in 1..=self.j {
+                        let (o, t) = ring(j, mu * c);
+                        out.push([1.0, o, t, mu_s * s]);
+                    }
+                }
+                out.push([1.0, 0.0, 0.0, mu_s]);
+                out
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_j_and_k_are_typed_errors() {
+        assert_eq!(Linearization::new(2, 1), Err(CoreError::InvalidJ(2)));
+        assert_eq!(Linearization::new(10, 0), Err(CoreError::InvalidK(0)));
+        assert!(matches!(
+            Linearization::new(usize::MAX / 2, 3),
+            Err(CoreError::TooManyEdges { .. })
+        ));
+        assert!(Linearization::new(3, 1).is_ok());
+    }
+
+    #[test]
+    fn paper_example_has_twelve_edges_per_soft_contact() {
+        let lin = Linearization::new(10, 1).expect("valid");
+        let m = Model::soft_linear(0.2, 0.4).expect("valid");
+        assert_eq!(lin.edges_per_contact(&m), 12);
+        assert_eq!(lin.edges(&m).len(), 12);
+        // K is ignored for the linear model.
+        let lin4 = Linearization::new(10, 4).expect("valid");
+        assert_eq!(lin4.edges(&m), lin.edges(&m));
+    }
+}

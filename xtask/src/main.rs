@@ -1,0 +1,5 @@
+//! `cargo xtask`: workspace tasks.
+fn main() {
+    eprintln!("xtask: no tasks yet");
+    std::process::exit(2);
+}
