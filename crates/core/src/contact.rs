@@ -292,6 +292,23 @@ impl Contact {
     }
 }
 
+/// The characteristic length of a grasp (mm): the root mean square distance of its contacts from
+/// the origin of the object frame, or 1 if they all sit there (or there are none).
+///
+/// It weighs moments (N mm) against forces (N) wherever the two are compared: in [`crate::verify`]
+/// and in the solvers' row scaling. It comes from the geometry, not from the moments, because
+/// contacts whose normals all pass through the origin have moments that are pure round-off; and
+/// it scales with the unit of length, so both uses are the same in any unit.
+pub fn characteristic_length(contacts: &[Contact]) -> f64 {
+    let n = contacts.len().max(1) as f64;
+    let ms = contacts.iter().map(|c| c.position().norm_squared()).sum::<f64>() / n;
+    if ms > 0.0 && ms.is_finite() {
+        ms.sqrt()
+    } else {
+        1.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -80,9 +80,19 @@ impl Linearization {
     /// boundary, so the polytope is inscribed and every nonnegative combination is exactly feasible.
     /// Order: the south pole, the rings from south to north (`j = 1..J` on each), the north pole.
     pub fn edges(&self, model: &Model) -> Vec<ContactForce> {
+        // Quarter turns are exact, so that symmetric grasps stay exactly symmetric.
         let ring = |j: usize, scale: f64| -> (f64, f64) {
-            let a = 2.0 * PI * (j as f64) / (self.j as f64);
-            (scale * a.cos(), scale * a.sin())
+            let (c, s) = match (4 * j % self.j == 0).then_some(4 * j / self.j % 4) {
+                Some(0) => (1.0, 0.0),
+                Some(1) => (0.0, 1.0),
+                Some(2) => (-1.0, 0.0),
+                Some(3) => (0.0, -1.0),
+                _ => {
+                    let a = 2.0 * PI * (j as f64) / (self.j as f64);
+                    (a.cos(), a.sin())
+                }
+            };
+            (scale * c, scale * s)
         };
         match *model {
             Model::Frictionless => vec![[1.0, 0.0, 0.0, 0.0]],

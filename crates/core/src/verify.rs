@@ -6,8 +6,9 @@ use thiserror::Error;
 /// Relative tolerances of [`verify`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerance {
-    /// Equilibrium residual, relative to the magnitudes that enter the sum (separately for forces
-    /// and moments, so the check does not depend on the unit of length).
+    /// Equilibrium residual, relative to the magnitudes that enter the sum; moments are divided by
+    /// the grasp's [`crate::characteristic_length`] so that the check weighs them like forces and
+    /// does not depend on the unit of length.
     pub equilibrium: f64,
     /// Cone margin, relative to the contact force's size in normal-force units, floored by `s`.
     pub cone: f64,
@@ -36,7 +37,7 @@ impl Default for Tolerance {
 /// What [`verify`] measured on an answer that passed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Report {
-    /// The equilibrium residual, relative (the larger of the force and moment parts).
+    /// The equilibrium residual, relative.
     pub equilibrium: f64,
     /// The least cone margin over the contacts, relative (negative: slightly outside, within tolerance).
     pub cone_margin: f64,
@@ -120,7 +121,8 @@ pub fn verify(
     let res_f = norm3(total[0] + w_ext[0], total[1] + w_ext[1], total[2] + w_ext[2]);
     let res_m = norm3(total[3] + w_ext[3], total[4] + w_ext[4], total[5] + w_ext[5]);
     let rel = |r: f64, s: f64| if r == 0.0 { 0.0 } else { r / s };
-    let residual = rel(res_f, scale_f).max(rel(res_m, scale_m));
+    let length = crate::characteristic_length(contacts);
+    let residual = rel(res_f.hypot(res_m / length), scale_f + scale_m / length);
     if residual > tol.equilibrium {
         return Err(VerifyError::Equilibrium {
             residual,

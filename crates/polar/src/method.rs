@@ -1,0 +1,165 @@
+//! The paper's algorithm (section 3.3), steps 1-5, as a [`Distributor`].
+
+use crate::lp::{LpError, Outcome, PolarLp, Settings, SettingsError, V6};
+use nalgebra::{Matrix6, Vector6};
+use sfc_core::{
+    Counters, DistributeError, Distribution, Distributor, Grasp, Wrench,
+};
+
+/// What Step 4 does when more than the active set lies on `H`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Step4 {
+    /// Eq. (20) `lambda_1 = -W_1^+ w_ext`; if that has a negative coefficient (possible when the
+    /// face of `Q` on `H` is not a simplex, DIGEST.md), take the LP's optimal basis instead and
+    /// count a correction. Always returns forces in the cones.
+    #[default]
+    Corrected,
+    /// Eq. (20) as the paper writes it, even when a coefficient is negative (the forces then
+    /// leave the cones). Corrections that would have been needed are still counted. For the
+    /// study of how often the paper's Step 4 fails.
+    Paper,
+}
+
+/// The polar-LP method: LP (24) on the primitive wrenches, then `lambda` read off the face of
+/// `Q` that the optimum `u_b` supports (steps 3-5).
+#[derive(Debug, Clone)]
+pub struct Polar {
+    grasp: Grasp,
+    lp: PolarLp,
+    step4: Step4,
+    warm: bool,
+    name: String,
+}
+
+impl Polar {
+    /// Step 1 is the [`Grasp`] (linearization and primitive wrenches, eq. 10 and 14); this builds
+    /// the LP once, with default settings, Step 4 corrected and warm start on.
+    pub fn new(grasp: Grasp) -> Self {
+        // The default settings are valid by construction.
+        match Self::with_settings(grasp.clone(), Settings::default()) {
+            Ok(p) => p,
+            Err(_) => unreachable!("default settings are valid"),
+        }
+    }
+
+    /// The method with explicit solver settings, validated here.
+    pub fn with_settings(grasp: Grasp, settings: Settings) -> Result<Self, SettingsError> {
+        let lp = PolarLp::new(grasp.columns(), sfc_core::characteristic_length(grasp.contacts()), settings)?;
+        Ok(Polar {
+            grasp,
+            lp,
+            step4: Step4::Corrected,
+            warm: true,
+            name: "polar".to_string(),
+        })
+    }
+
+    /// Chooses Step 4's behaviour.
+    pub fn step4(mut self, step4: Step4) -> Self {
+        self.step4 = step4;
+        if step4 == Step4::Paper {
+            self.name = "polar-paper-step4".to_string();
+        }
+        self
+    }
+
+    /// Turns the warm start on (default) or off: off, every solve starts at `u = 0`.
+    pub fn warm_start(mut self, warm: bool) -> Self {
+        self.warm = warm;
+        self
+    }
+
+    /// The grasp.
+    pub fn grasp(&self) -> &Grasp {
+        &self.grasp
+    }
+
+    /// The LP, for tests and the force-closure test.
+    pub fn lp_mut(&mut self) -> &mut PolarLp {
+        &mut self.lp
+    }
+
+    /// Step 4 on the face found by Step 3: `(column, lambda)` pairs and whether eq. (20) gave a
+    /// negative coefficient.
+    fn step4_lambda(&mut self, c: &V6) -> (Vec<(usize, f64)>, bool) {
+        let k = self.lp.active_len();
+        let active: Vec<(usize, f64)> = self.lp.active().collect();
+        let face = self.lp.face();
+        // Every active column is on H; if nothing else is, W_1 = W_A has independent columns and
+        // eq. (20) is the unique solution, which the LP's multipliers already are.
+        if face.len() == k {
+            return (active, false);
+        }
+        let face = face.to_vec();
+        // Eq. (20) in the scaled rows (the solution set of W_1 lambda = c, hence its least-norm
+        // point, does not change under row scaling): lambda_1 = W_1^T (W_1 W_1^T)^+ c.
+        let mut gram = Matrix6::<f64>::zeros();
+        for &j in &face {
+            let w = Vector6::from(*self.lp.column(j));
+            gram += w * w.transpose();
+        }
+        let svd = gram.svd(true, true);
+        let smax = svd.singular_values.max();
+        let z = svd
+            .pseudo_inverse(1e-13 * smax)
+            .map(|p| p * Vector6::from(*c))
+            .unwrap_or_else(|_| Vector6::zeros());
+        let pinv: Vec<(usize, f64)> = face
+            .iter()
+            .map(|&j| (j, Vector6::from(*self.lp.column(j)).dot(&z)))
+            .collect();
+        let total: f64 = pinv.iter().map(|(_, l)| l.abs()).sum();
+        let negative = pinv.iter().any(|(_, l)| *l < -1e-9 * total);
+        match (negative, self.step4) {
+            (false, _) => (pinv.into_iter().map(|(j, l)| (j, l.max(0.0))).collect(), false),
+            (true, Step4::Paper) => (pinv, true),
+            (true, Step4::Corrected) => (active, true),
+        }
+    }
+}
+
+impl Distributor for Polar {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        if w_ext.iter().any(|x| !x.is_finite()) {
+            return Err(DistributeError::NonFiniteWrench);
+        }
+        if !self.warm {
+            self.lp.reset();
+        }
+        // Step 2: LP (24), maximize -w_ext^T u subject to w_ij^T u <= 1.
+        let c: V6 = std::array::from_fn(|i| -w_ext[i]);
+        let outcome = self.lp.solve(&c).map_err(|e| match e {
+            LpError::PivotLimit(_) => DistributeError::NotConverged {
+                method: self.name.clone(),
+                detail: e.to_string(),
+            },
+            LpError::Dependent => DistributeError::Failed {
+                method: self.name.clone(),
+                detail: e.to_string(),
+            },
+        })?;
+        if outcome == Outcome::Unbounded {
+            return Err(DistributeError::Infeasible);
+        }
+        let pivots = self.lp.pivots();
+        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative).
+        let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
+        let (lambda, corrected) = self.step4_lambda(&scaled);
+        // Step 5: forces by eq. (11); s by eq. (17).
+        let forces = self.grasp.forces_from_sparse(lambda.iter().copied());
+        let s = forces.iter().map(|f| f[0]).sum();
+        Ok(Distribution {
+            s,
+            forces,
+            counters: Counters {
+                pivots,
+                iterations: 0,
+                step4_corrections: u64::from(corrected),
+            },
+        })
+    }
+}
