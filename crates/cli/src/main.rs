@@ -4,13 +4,19 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
-use sfc_core::{Grasp, Linearization, Model};
+use sfc_core::{DistributeError, Distributor, Grasp, Linearization, Model};
+use sfc_polar::{Polar, Step4, force_closure};
 use sfc_scenarios::{Scenario, flask};
 use std::io::{Read, Write};
 use std::process::ExitCode;
+use std::time::Instant;
 
 #[derive(Parser)]
-#[command(name = "sfc", version, about = "Soft finger contact: linearized force distribution")]
+#[command(
+    name = "sfc",
+    version,
+    about = "Soft finger contact: linearized force distribution"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -35,6 +41,32 @@ enum Command {
         #[command(flatten)]
         lin: LinArgs,
     },
+    /// Whether the linearized grasp is force-closure (principle (ii)), with its margins.
+    Closure {
+        /// Scenario file (JSON), or `-` for standard input.
+        file: String,
+        #[command(flatten)]
+        lin: LinArgs,
+    },
+    /// The least-s contact forces for every wrench of the file.
+    Solve {
+        /// Scenario file (JSON), or `-` for standard input.
+        file: String,
+        /// The method.
+        #[arg(long, value_enum)]
+        method: Method,
+        /// The method's solver backend (l1lp only).
+        #[arg(long)]
+        backend: Option<String>,
+        #[command(flatten)]
+        lin: LinArgs,
+        /// Step 4 of the polar method: corrected (default) or as the paper writes eq. (20).
+        #[arg(long, value_enum, default_value_t = Step4Arg::Corrected)]
+        step4: Step4Arg,
+        /// Print counts, the sum of s and timing instead of every point.
+        #[arg(long)]
+        summary: bool,
+    },
     /// Scenario files of the paper's example.
     #[command(subcommand)]
     Scenario(ScenarioCommand),
@@ -51,12 +83,28 @@ enum ScenarioCommand {
         #[arg(long, value_enum, default_value_t = FlaskModel::SoftLinear)]
         model: FlaskModel,
         /// Coulomb friction.
-        #[arg(long, default_value_t = 0.2)]
+        #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
         mu: f64,
         /// Spin friction (mm).
-        #[arg(long = "mu-s", default_value_t = 0.4)]
+        #[arg(long = "mu-s", default_value_t = 0.4, allow_negative_numbers = true)]
         mu_s: f64,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Method {
+    /// The paper's polar LP (steps 1-5).
+    Polar,
+    /// The direct 1-norm LP on a general LP solver.
+    L1lp,
+    /// The exact second-order-cone program.
+    Socp,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Step4Arg {
+    Corrected,
+    Paper,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -68,7 +116,6 @@ enum FlaskModel {
 /// A failure: exit status 2 for the user's input, 1 for ours.
 enum Failure {
     Input(String),
-    #[allow(dead_code)]
     Internal(String),
 }
 
@@ -110,7 +157,9 @@ fn inspect(file: &str, lin: LinArgs) -> Result<Value, Failure> {
         .map(|(i, c)| {
             let gm = c.grasp_matrix();
             let dim = c.model().dim();
-            let rows: Vec<Vec<f64>> = (0..6).map(|r| (0..dim).map(|k| gm[(r, k)]).collect()).collect();
+            let rows: Vec<Vec<f64>> = (0..6)
+                .map(|r| (0..dim).map(|k| gm[(r, k)]).collect())
+                .collect();
             json!({
                 "model": c.model().name(),
                 "mu": c.model().mu(),
@@ -134,13 +183,137 @@ fn inspect(file: &str, lin: LinArgs) -> Result<Value, Failure> {
     }))
 }
 
+fn closure(file: &str, lin: LinArgs) -> Result<Value, Failure> {
+    let s = load(file)?;
+    let g = grasp(&s, linearization(lin)?)?;
+    let c = force_closure(&g).map_err(|e| Failure::Internal(format!("closure test: {e}")))?;
+    let directions: Vec<Value> = c
+        .directions
+        .iter()
+        .map(|(z, p)| json!({ "wrench": z, "s": p }))
+        .collect();
+    Ok(json!({
+        "force_closure": c.force_closure,
+        "primitive_wrenches": c.primitive_wrenches,
+        "j": lin.j,
+        "k": lin.k,
+        "force_margin": c.force_margin,
+        "moment_margin": c.moment_margin,
+        "directions": directions,
+    }))
+}
+
+struct SolveArgs {
+    method: Method,
+    backend: Option<String>,
+    lin: LinArgs,
+    step4: Step4Arg,
+    summary: bool,
+}
+
+fn method_for(g: Grasp, a: &SolveArgs) -> Result<Box<dyn Distributor>, Failure> {
+    match a.method {
+        Method::Polar => {
+            if let Some(b) = &a.backend {
+                return Err(input(format!(
+                    "--backend: the polar method has no backends (got `{b}`)"
+                )));
+            }
+            let step4 = match a.step4 {
+                Step4Arg::Corrected => Step4::Corrected,
+                Step4Arg::Paper => Step4::Paper,
+            };
+            Ok(Box::new(Polar::new(g).step4(step4)))
+        }
+        Method::L1lp => Err(input(
+            "--method: `l1lp` is not available in this build yet (issue 4)",
+        )),
+        Method::Socp => Err(input(
+            "--method: `socp` is not available in this build yet (issue 5)",
+        )),
+    }
+}
+
+fn solve(file: &str, a: SolveArgs) -> Result<Value, Failure> {
+    let s = load(file)?;
+    let g = grasp(&s, linearization(a.lin)?)?;
+    let mut method = method_for(g, &a)?;
+    let mut points = Vec::with_capacity(s.wrenches.len());
+    let mut times_ns = Vec::with_capacity(s.wrenches.len());
+    let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
+    for (i, w) in s.wrenches.iter().enumerate() {
+        let start = Instant::now();
+        let result = method.distribute(w);
+        times_ns.push(start.elapsed().as_nanos() as f64);
+        let mut point = match result {
+            Ok(d) if d.s.is_finite() && d.forces.iter().flatten().all(|x| x.is_finite()) => {
+                optimal += 1;
+                s_sum += d.s;
+                json!({
+                    "status": "optimal",
+                    "s": d.s,
+                    "forces": d.forces,
+                    "pivots": d.counters.pivots,
+                    "iterations": d.counters.iterations,
+                    "step4_corrections": d.counters.step4_corrections,
+                })
+            }
+            Ok(_) => {
+                return Err(Failure::Internal(format!(
+                    "wrenches[{i}]: {} returned a non-finite number",
+                    method.name()
+                )));
+            }
+            Err(DistributeError::Infeasible) => {
+                infeasible += 1;
+                json!({ "status": "infeasible", "s": null, "forces": [] })
+            }
+            Err(e) => return Err(Failure::Internal(format!("wrenches[{i}]: {e}"))),
+        };
+        if let (Some(times), Some(obj)) = (&s.times, point.as_object_mut()) {
+            obj.insert("t".to_string(), json!(times[i]));
+        }
+        points.push(point);
+    }
+    if a.summary {
+        let mut sorted = times_ns.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = if sorted.is_empty() {
+            0.0
+        } else {
+            sorted[sorted.len() / 2]
+        };
+        return Ok(json!({
+            "method": method.name(),
+            "j": a.lin.j,
+            "k": a.lin.k,
+            "points": s.wrenches.len(),
+            "optimal": optimal,
+            "infeasible": infeasible,
+            "s_sum": s_sum,
+            "time_total_ns": times_ns.iter().sum::<f64>(),
+            "time_median_ns": median,
+        }));
+    }
+    Ok(json!({
+        "method": method.name(),
+        "j": a.lin.j,
+        "k": a.lin.k,
+        "points": points,
+    }))
+}
+
 fn scenario_flask(points: u64, model: FlaskModel, mu: f64, mu_s: f64) -> Result<String, Failure> {
     let model = match model {
         FlaskModel::SoftLinear => Model::soft_linear(mu, mu_s),
         FlaskModel::SoftElliptic => Model::soft_elliptic(mu, mu_s),
     }
     .map_err(|e| {
-        let flag = if e.to_string().contains("`mu_s`") { "--mu-s" } else { "--mu" };
+        let flag = if e.to_string().contains("`mu_s`") {
+            "--mu-s"
+        } else {
+            "--mu"
+        };
         input(format!("{flag}: {e}"))
     })?;
     let points = usize::try_from(points).map_err(|_| input("--points: too large"))?;
@@ -151,6 +324,25 @@ fn scenario_flask(points: u64, model: FlaskModel, mu: f64, mu_s: f64) -> Result<
 fn run(cli: Cli) -> Result<String, Failure> {
     match cli.command {
         Command::Inspect { file, lin } => inspect(&file, lin).map(|v| v.to_string()),
+        Command::Closure { file, lin } => closure(&file, lin).map(|v| v.to_string()),
+        Command::Solve {
+            file,
+            method,
+            backend,
+            lin,
+            step4,
+            summary,
+        } => solve(
+            &file,
+            SolveArgs {
+                method,
+                backend,
+                lin,
+                step4,
+                summary,
+            },
+        )
+        .map(|v| v.to_string()),
         Command::Scenario(ScenarioCommand::Flask {
             points,
             model,

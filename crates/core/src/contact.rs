@@ -288,7 +288,9 @@ impl Contact {
     pub fn wrench(&self, f: &ContactForce) -> [f64; 6] {
         let force = self.normal * f[0] + self.o * f[1] + self.t * f[2];
         let moment = self.position.cross(&force) + self.normal * f[3];
-        [force[0], force[1], force[2], moment[0], moment[1], moment[2]]
+        [
+            force[0], force[1], force[2], moment[0], moment[1], moment[2],
+        ]
     }
 }
 
@@ -301,7 +303,11 @@ impl Contact {
 /// it scales with the unit of length, so both uses are the same in any unit.
 pub fn characteristic_length(contacts: &[Contact]) -> f64 {
     let n = contacts.len().max(1) as f64;
-    let ms = contacts.iter().map(|c| c.position().norm_squared()).sum::<f64>() / n;
+    let ms = contacts
+        .iter()
+        .map(|c| c.position().norm_squared())
+        .sum::<f64>()
+        / n;
     if ms > 0.0 && ms.is_finite() {
         ms.sqrt()
     } else {
@@ -363,7 +369,10 @@ mod tests {
         ));
         assert!(matches!(
             Contact::new(z, Vec3::new(f64::INFINITY, 0.0, 0.0), None, m),
-            Err(CoreError::NonFinite { field: "normal", .. })
+            Err(CoreError::NonFinite {
+                field: "normal",
+                ..
+            })
         ));
         // Huge but finite vectors normalize without overflow.
         let c = Contact::new(z, Vec3::new(1e300, 1e300, 0.0), None, m).expect("finite");

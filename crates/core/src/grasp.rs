@@ -94,7 +94,10 @@ impl Grasp {
     }
 
     /// Eq. (11): `f_i = sum_j lambda_ij s_ij`, from the nonzero coefficients as `(column, lambda)`.
-    pub fn forces_from_sparse(&self, lambda: impl IntoIterator<Item = (usize, f64)>) -> Vec<ContactForce> {
+    pub fn forces_from_sparse(
+        &self,
+        lambda: impl IntoIterator<Item = (usize, f64)>,
+    ) -> Vec<ContactForce> {
         let mut forces = vec![[0.0; 4]; self.contacts.len()];
         for (col, l) in lambda {
             let (i, j) = self.edge_of(col);
@@ -108,6 +111,12 @@ impl Grasp {
 
     /// Eq. (11) for a dense `lambda` (one coefficient per column).
     pub fn forces_from_lambda(&self, lambda: &[f64]) -> Vec<ContactForce> {
-        self.forces_from_sparse(lambda.iter().copied().enumerate().filter(|(_, l)| *l != 0.0))
+        self.forces_from_sparse(
+            lambda
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|(_, l)| *l != 0.0),
+        )
     }
 }

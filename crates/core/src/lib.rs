@@ -12,7 +12,7 @@ mod grasp;
 mod linearization;
 mod verify;
 
-pub use contact::{characteristic_length, Contact, ContactForce, Model, Vec3};
+pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};

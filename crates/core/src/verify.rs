@@ -68,7 +68,9 @@ pub enum VerifyError {
         tol: f64,
     },
     /// A contact force leaves its exact cone.
-    #[error("contact {contact}: force {force:?} leaves its exact cone (relative margin {margin:e})")]
+    #[error(
+        "contact {contact}: force {force:?} leaves its exact cone (relative margin {margin:e})"
+    )]
     Cone {
         /// The contact's index.
         contact: usize,
@@ -118,8 +120,16 @@ pub fn verify(
     let norm3 = |a: f64, b: f64, c: f64| (a * a + b * b + c * c).sqrt();
     scale_f += norm3(w_ext[0], w_ext[1], w_ext[2]);
     scale_m += norm3(w_ext[3], w_ext[4], w_ext[5]);
-    let res_f = norm3(total[0] + w_ext[0], total[1] + w_ext[1], total[2] + w_ext[2]);
-    let res_m = norm3(total[3] + w_ext[3], total[4] + w_ext[4], total[5] + w_ext[5]);
+    let res_f = norm3(
+        total[0] + w_ext[0],
+        total[1] + w_ext[1],
+        total[2] + w_ext[2],
+    );
+    let res_m = norm3(
+        total[3] + w_ext[3],
+        total[4] + w_ext[4],
+        total[5] + w_ext[5],
+    );
     let rel = |r: f64, s: f64| if r == 0.0 { 0.0 } else { r / s };
     let length = crate::characteristic_length(contacts);
     let residual = rel(res_f.hypot(res_m / length), scale_f + scale_m / length);

@@ -32,7 +32,10 @@ fn every_edge_lies_on_the_exact_boundary() {
                     // The frictionless cone is the ray f_n >= 0 and its one edge is that ray.
                     assert_eq!(s, [1.0, 0.0, 0.0, 0.0]);
                 } else {
-                    assert!(margin.abs() <= 1e-12, "{model:?} {lin:?} {s:?}: margin {margin:e}");
+                    assert!(
+                        margin.abs() <= 1e-12,
+                        "{model:?} {lin:?} {s:?}: margin {margin:e}"
+                    );
                 }
             }
         }

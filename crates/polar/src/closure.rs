@@ -29,7 +29,11 @@ pub struct Closure {
 /// `+-e_i`, which positively span R^6 (every `z` is a nonnegative combination of them, so every
 /// `z` can then be balanced). One LP, warm-started across the twelve solves.
 pub fn force_closure(grasp: &Grasp) -> Result<Closure, LpError> {
-    let mut lp = match PolarLp::new(grasp.columns(), sfc_core::characteristic_length(grasp.contacts()), Settings::default()) {
+    let mut lp = match PolarLp::new(
+        grasp.columns(),
+        sfc_core::characteristic_length(grasp.contacts()),
+        Settings::default(),
+    ) {
         Ok(lp) => lp,
         Err(_) => unreachable!("default settings are valid"),
     };

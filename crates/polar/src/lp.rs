@@ -89,7 +89,9 @@ impl Default for Settings {
 
 /// An invalid [`Settings`] value.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("invalid solver setting `{field}`: {value} (tolerances must be finite and in (0, 1), limits at least 1)")]
+#[error(
+    "invalid solver setting `{field}`: {value} (tolerances must be finite and in (0, 1), limits at least 1)"
+)]
 pub struct SettingsError {
     /// The setting's name.
     pub field: &'static str,
@@ -137,6 +139,77 @@ pub enum Outcome {
     Unbounded,
 }
 
+/// The vectorized first pass of the ratio test: for every column, `pivot_j = w_j^T d` and
+/// `step_j = max(0, 1 - w_j^T u) / pivot_j` (infinite unless `pivot_j > threshold`); returns
+/// Harris' bound `min_j (max(0, 1 - w_j^T u) + delta) / pivot_j`. Branch-free over slices of one
+/// length, so the compiler vectorizes it.
+fn ratio_pass(
+    rows: &[Vec<f64>; 6],
+    d: &V6,
+    u: &V6,
+    threshold: f64,
+    delta: f64,
+    steps: &mut [f64],
+    pivots: &mut [f64],
+) -> f64 {
+    let n = steps.len().min(pivots.len()).min(rows[0].len());
+    let (r0, r1, r2) = (&rows[0][..n], &rows[1][..n], &rows[2][..n]);
+    let (r3, r4, r5) = (&rows[3][..n], &rows[4][..n], &rows[5][..n]);
+    let (steps, pivots) = (&mut steps[..n], &mut pivots[..n]);
+    // Two simple loops rather than one clever one: each is a straight stream that the compiler
+    // turns into vector code.
+    for i in 0..n {
+        pivots[i] =
+            r0[i] * d[0] + r1[i] * d[1] + r2[i] * d[2] + r3[i] * d[3] + r4[i] * d[4] + r5[i] * d[5];
+        let b =
+            r0[i] * u[0] + r1[i] * u[1] + r2[i] * u[2] + r3[i] * u[3] + r4[i] * u[4] + r5[i] * u[5];
+        let slack = 1.0 - b;
+        steps[i] = if slack > 0.0 { slack } else { 0.0 };
+    }
+    const LANES: usize = 8;
+    let mut acc = [f64::INFINITY; LANES];
+    let mut s_chunks = steps.chunks_exact_mut(LANES);
+    let mut p_chunks = pivots.chunks_exact(LANES);
+    for (sc, pc) in (&mut s_chunks).zip(&mut p_chunks) {
+        for l in 0..LANES {
+            let a = pc[l];
+            let ok = a > threshold;
+            let a_safe = if ok { a } else { 1.0 };
+            let slack = sc[l];
+            let h = if ok {
+                (slack + delta) / a_safe
+            } else {
+                f64::INFINITY
+            };
+            sc[l] = if ok { slack / a_safe } else { f64::INFINITY };
+            acc[l] = if h < acc[l] { h } else { acc[l] };
+        }
+    }
+    let mut tmax = acc
+        .iter()
+        .fold(f64::INFINITY, |m, x| if *x < m { *x } else { m });
+    for (sl, &a) in s_chunks
+        .into_remainder()
+        .iter_mut()
+        .zip(p_chunks.remainder())
+    {
+        if a > threshold {
+            tmax = tmax.min((*sl + delta) / a);
+            *sl /= a;
+        } else {
+            *sl = f64::INFINITY;
+        }
+    }
+    tmax
+}
+
+/// What one pivot at a vertex did.
+enum VertexStep {
+    Optimal,
+    Unbounded,
+    Moved { degenerate: bool },
+}
+
 /// The solver failed (it never does on well-posed input; the limit is a safety net).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum LpError {
@@ -151,7 +224,9 @@ pub enum LpError {
 /// The LP (24) of one grasp, with its warm-start state.
 #[derive(Debug, Clone)]
 pub struct PolarLp {
-    cols: Vec<V6>,
+    /// The scaled columns, structure of arrays: `rows[r][j]` is entry `r` of column `j`, so a pass
+    /// over the columns is six contiguous streams that vectorize.
+    rows: [Vec<f64>; 6],
     scale: V6,
     wmax: f64,
     settings: Settings,
@@ -162,12 +237,21 @@ pub struct PolarLp {
     /// `r[i][j]`: entry `(i, j)` of the upper-triangular `R`, `W_A = Q R`.
     r: [[f64; 6]; 6],
     lambda: [f64; 6],
+    /// At a vertex (`k = 6`): `B^-1`, the inverse of the matrix of active columns (row `i` belongs
+    /// to `active[i]`), updated in product form at each swap and refactored periodically.
+    binv: [V6; 6],
+    binv_valid: bool,
+    updates: u32,
     face: Vec<usize>,
     face_valid: bool,
-    /// Ratio-test candidates `(column, step, pivot)`, reused between passes.
-    scratch: Vec<(usize, f64, f64)>,
+    /// Ratio-test buffers (step and pivot per column), reused between passes.
+    steps: Vec<f64>,
+    pivots_buf: Vec<f64>,
     pivots: u64,
 }
+
+/// Product-form updates of `B^-1` between refactorizations.
+const REFACTOR_EVERY: u32 = 32;
 
 impl PolarLp {
     /// The LP for the primitive wrenches `columns` (N, N mm), moment rows divided by the grasp's
@@ -185,13 +269,14 @@ impl PolarLp {
         };
         let inv = 1.0 / length;
         let scale = [1.0, 1.0, 1.0, inv, inv, inv];
-        let cols: Vec<V6> = columns
+        let rows: [Vec<f64>; 6] =
+            std::array::from_fn(|r| columns.iter().map(|w| w[r] * scale[r]).collect());
+        let wmax = columns
             .iter()
-            .map(|w| std::array::from_fn(|i| w[i] * scale[i]))
-            .collect();
-        let wmax = cols.iter().map(norm).fold(0.0, f64::max);
+            .map(|w| norm(&std::array::from_fn(|i| w[i] * scale[i])))
+            .fold(0.0, f64::max);
         Ok(PolarLp {
-            cols,
+            rows,
             scale,
             wmax,
             settings,
@@ -201,28 +286,33 @@ impl PolarLp {
             q: [[0.0; 6]; 6],
             r: [[0.0; 6]; 6],
             lambda: [0.0; 6],
+            binv: [[0.0; 6]; 6],
+            binv_valid: false,
+            updates: 0,
             face: Vec::new(),
             face_valid: false,
-            scratch: Vec::new(),
+            steps: Vec::new(),
+            pivots_buf: Vec::new(),
             pivots: 0,
         })
     }
 
-    /// Forgets the warm start: the next solve begins at `u = 0`.
+    /// Forgets the warm start: the next solve begins at `u = 0` (phase 1).
     pub fn reset(&mut self) {
         self.u = [0.0; 6];
         self.k = 0;
+        self.binv_valid = false;
         self.face_valid = false;
     }
 
     /// The number of constraints (primitive wrenches).
     pub fn len(&self) -> usize {
-        self.cols.len()
+        self.rows[0].len()
     }
 
     /// Never true for a grasp.
     pub fn is_empty(&self) -> bool {
-        self.cols.is_empty()
+        self.rows[0].is_empty()
     }
 
     /// The row scaling: `c_scaled = scale .* c`.
@@ -251,8 +341,8 @@ impl PolarLp {
     }
 
     /// A scaled column.
-    pub fn column(&self, j: usize) -> &V6 {
-        &self.cols[j]
+    pub fn column(&self, j: usize) -> V6 {
+        std::array::from_fn(|r| self.rows[r][j])
     }
 
     /// Solves (24) for `c = -w_ext` (unscaled, N and N mm), from the current state.
@@ -266,6 +356,16 @@ impl PolarLp {
                 return Err(LpError::PivotLimit(self.settings.max_pivots));
             }
             let bland = degenerate >= self.settings.bland_after;
+            if self.k == 6 && self.binv_valid {
+                match self.vertex_step(&c, bland)? {
+                    VertexStep::Optimal => return Ok(Outcome::Optimal),
+                    VertexStep::Unbounded => return Ok(Outcome::Unbounded),
+                    VertexStep::Moved { degenerate: true } => degenerate += 1,
+                    VertexStep::Moved { degenerate: false } => degenerate = 0,
+                }
+                self.pivots += 1;
+                continue;
+            }
             let (y, d) = self.project(&c);
             let dnorm = norm(&d);
             if dnorm > self.settings.direction_tol * cnorm && self.k < 6 {
@@ -283,6 +383,9 @@ impl PolarLp {
                 };
                 if !self.push(j) {
                     return Err(LpError::Dependent);
+                }
+                if self.k == 6 {
+                    self.refactor()?;
                 }
                 self.face_valid = false;
                 self.pivots += 1;
@@ -347,44 +450,118 @@ impl PolarLp {
         l
     }
 
+    /// One simplex pivot at a vertex: price `lambda = B^-1 c`; if some `lambda_p < 0`, leave
+    /// constraint `p` along the edge `d = -B^-T e_p` (so `w_a^T d = 0` for the others and
+    /// `w_p^T d = -1`), enter the blocking column and update `B^-1` in product form.
+    fn vertex_step(&mut self, c: &V6, bland: bool) -> Result<VertexStep, LpError> {
+        let lambda: V6 = std::array::from_fn(|i| dot(&self.binv[i], c));
+        let total: f64 = lambda.iter().map(|l| l.abs()).sum();
+        let tol = self.settings.multiplier_tol * total;
+        let mut leave: Option<usize> = None;
+        for i in 0..6 {
+            if lambda[i] < -tol {
+                leave = match leave {
+                    None => Some(i),
+                    Some(b) if bland && self.active[i] < self.active[b] => Some(i),
+                    Some(b) if !bland && lambda[i] < lambda[b] => Some(i),
+                    keep => keep,
+                };
+            }
+        }
+        let Some(p) = leave else {
+            for (l, x) in self.lambda.iter_mut().zip(&lambda) {
+                *l = x.max(0.0);
+            }
+            return Ok(VertexStep::Optimal);
+        };
+        let d: V6 = self.binv[p].map(|x| -x);
+        let dnorm = norm(&d);
+        let Some((j, slack, a)) = self.ratio_test(&d, dnorm, bland) else {
+            return Ok(VertexStep::Unbounded);
+        };
+        let t = slack.max(0.0) / a;
+        for (ui, di) in self.u.iter_mut().zip(&d) {
+            *ui += t * di;
+        }
+        // Product-form update: column p of B becomes w_j; alpha = B^-1 w_j, alpha_p = a.
+        let w = self.column(j);
+        let alpha: V6 = std::array::from_fn(|i| dot(&self.binv[i], &w));
+        let pivot_row = self.binv[p].map(|x| x / alpha[p]);
+        for i in 0..6 {
+            if i != p {
+                let f = alpha[i];
+                for (x, y) in self.binv[i].iter_mut().zip(&pivot_row) {
+                    *x -= f * y;
+                }
+            }
+        }
+        self.binv[p] = pivot_row;
+        self.active[p] = j;
+        self.face_valid = false;
+        self.updates += 1;
+        if self.updates >= REFACTOR_EVERY {
+            self.refactor()?;
+        }
+        Ok(VertexStep::Moved {
+            degenerate: slack <= self.settings.slack_tol,
+        })
+    }
+
+    /// Recomputes `B^-1` from the active columns (LU with partial pivoting).
+    fn refactor(&mut self) -> Result<(), LpError> {
+        let b = nalgebra::Matrix6::from_fn(|r, i| self.rows[r][self.active[i]]);
+        let inv = b.try_inverse().ok_or(LpError::Dependent)?;
+        self.binv = std::array::from_fn(|i| std::array::from_fn(|r| inv[(i, r)]));
+        self.binv_valid = true;
+        self.updates = 0;
+        Ok(())
+    }
+
     /// The blocking constraint along `d`: `(column, slack, w^T d)`, or `None` if none blocks.
+    ///
+    /// Harris' two-pass test: the first pass (vectorized over the six row streams) computes each
+    /// column's pivot `w_j^T d` and step `slack_j / w_j^T d` and the bound
+    /// `t_max = min (slack_j + slack_tol) / w_j^T d`; the second takes, among the steps below
+    /// `t_max`, the largest pivot (Bland: the lowest index).
     fn ratio_test(&mut self, d: &V6, dnorm: f64, bland: bool) -> Option<(usize, f64, f64)> {
         let threshold = self.settings.pivot_tol * self.wmax * dnorm;
         let delta = self.settings.slack_tol;
         let u = self.u;
-        let mut tmax = f64::INFINITY;
-        self.scratch.clear();
-        for (j, w) in self.cols.iter().enumerate() {
-            let a = dot(w, d);
-            if a > threshold {
-                let slack = 1.0 - dot(w, &u);
-                let bound = (slack.max(0.0) + delta) / a;
-                if bound < tmax {
-                    tmax = bound;
-                }
-                if slack.max(0.0) / a <= tmax {
-                    self.scratch.push((j, slack, a));
-                }
+        let n = self.len();
+        self.steps.resize(n, 0.0);
+        self.pivots_buf.resize(n, 0.0);
+        let tmax = ratio_pass(
+            &self.rows,
+            d,
+            &u,
+            threshold,
+            delta,
+            &mut self.steps,
+            &mut self.pivots_buf,
+        );
+        if !tmax.is_finite() {
+            return None;
+        }
+        let mut best: Option<usize> = None;
+        for (j, (&t, &a)) in self.steps.iter().zip(&self.pivots_buf).enumerate() {
+            if t <= tmax {
+                best = match best {
+                    None => Some(j),
+                    Some(b) if !bland && a > self.pivots_buf[b] => Some(j),
+                    keep => keep,
+                };
             }
         }
-        let mut best: Option<(usize, f64, f64)> = None;
-        for &(j, slack, a) in &self.scratch {
-            if slack.max(0.0) / a > tmax {
-                continue;
-            }
-            best = match best {
-                None => Some((j, slack, a)),
-                Some(b) if !bland && a > b.2 => Some((j, slack, a)),
-                keep => keep,
-            };
-        }
-        best
+        best.map(|j| {
+            let w = self.column(j);
+            (j, 1.0 - dot(&w, &u), self.pivots_buf[j])
+        })
     }
 
     /// Adds column `j` to the active set (Gram-Schmidt, twice); false if it is dependent.
     fn push(&mut self, j: usize) -> bool {
         let k = self.k;
-        let w = self.cols[j];
+        let w = self.column(j);
         let mut v = w;
         let mut rcol = [0.0; 6];
         for _ in 0..2 {
@@ -421,6 +598,7 @@ impl PolarLp {
             }
         }
         self.k = 0;
+        self.binv_valid = false;
         for &j in &keep[..n] {
             // Columns that were independent stay independent.
             let added = self.push(j);
@@ -435,14 +613,19 @@ impl PolarLp {
         if !self.face_valid {
             let tol = self.settings.face_tol * (self.wmax * norm(&self.u)).max(1.0);
             let u = self.u;
+            let [r0, r1, r2, r3, r4, r5] = &self.rows;
             self.face.clear();
-            self.face.extend(
-                self.cols
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| 1.0 - dot(w, &u) <= tol)
-                    .map(|(j, _)| j),
-            );
+            for j in 0..r0.len() {
+                let b = r0[j] * u[0]
+                    + r1[j] * u[1]
+                    + r2[j] * u[2]
+                    + r3[j] * u[3]
+                    + r4[j] * u[4]
+                    + r5[j] * u[5];
+                if 1.0 - b <= tol {
+                    self.face.push(j);
+                }
+            }
             self.face_valid = true;
         }
         &self.face
@@ -474,8 +657,14 @@ mod tests {
     fn a_missing_direction_is_unbounded() {
         let cols: Vec<V6> = (0..6).map(|i| axis(i, 1.0)).collect();
         let mut lp = PolarLp::new(&cols, 1.0, Settings::default()).expect("valid");
-        assert_eq!(lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, -1.0]), Ok(Outcome::Unbounded));
-        assert_eq!(lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0]), Ok(Outcome::Optimal));
+        assert_eq!(
+            lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, -1.0]),
+            Ok(Outcome::Unbounded)
+        );
+        assert_eq!(
+            lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+            Ok(Outcome::Optimal)
+        );
     }
 
     #[test]

@@ -2,9 +2,7 @@
 
 use crate::lp::{LpError, Outcome, PolarLp, Settings, SettingsError, V6};
 use nalgebra::{Matrix6, Vector6};
-use sfc_core::{
-    Counters, DistributeError, Distribution, Distributor, Grasp, Wrench,
-};
+use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
 
 /// What Step 4 does when more than the active set lies on `H`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -44,7 +42,11 @@ impl Polar {
 
     /// The method with explicit solver settings, validated here.
     pub fn with_settings(grasp: Grasp, settings: Settings) -> Result<Self, SettingsError> {
-        let lp = PolarLp::new(grasp.columns(), sfc_core::characteristic_length(grasp.contacts()), settings)?;
+        let lp = PolarLp::new(
+            grasp.columns(),
+            sfc_core::characteristic_length(grasp.contacts()),
+            settings,
+        )?;
         Ok(Polar {
             grasp,
             lp,
@@ -63,7 +65,8 @@ impl Polar {
         self
     }
 
-    /// Turns the warm start on (default) or off: off, every solve starts at `u = 0`.
+    /// Turns the warm start on (default) or off: off, every solve starts at `u = 0` and runs
+    /// phase 1, as the paper's algorithm does for every point.
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self
@@ -95,7 +98,7 @@ impl Polar {
         // point, does not change under row scaling): lambda_1 = W_1^T (W_1 W_1^T)^+ c.
         let mut gram = Matrix6::<f64>::zeros();
         for &j in &face {
-            let w = Vector6::from(*self.lp.column(j));
+            let w = Vector6::from(self.lp.column(j));
             gram += w * w.transpose();
         }
         let svd = gram.svd(true, true);
@@ -106,12 +109,15 @@ impl Polar {
             .unwrap_or_else(|_| Vector6::zeros());
         let pinv: Vec<(usize, f64)> = face
             .iter()
-            .map(|&j| (j, Vector6::from(*self.lp.column(j)).dot(&z)))
+            .map(|&j| (j, Vector6::from(self.lp.column(j)).dot(&z)))
             .collect();
         let total: f64 = pinv.iter().map(|(_, l)| l.abs()).sum();
         let negative = pinv.iter().any(|(_, l)| *l < -1e-9 * total);
         match (negative, self.step4) {
-            (false, _) => (pinv.into_iter().map(|(j, l)| (j, l.max(0.0))).collect(), false),
+            (false, _) => (
+                pinv.into_iter().map(|(j, l)| (j, l.max(0.0))).collect(),
+                false,
+            ),
             (true, Step4::Paper) => (pinv, true),
             (true, Step4::Corrected) => (active, true),
         }

@@ -6,8 +6,8 @@ mod common;
 use common::reference_s;
 use sfc_core::{Distributor, Grasp, Linearization, Model, Tolerance, Wrench, verify};
 use sfc_polar::Polar;
-use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
 use sfc_scenarios::flask;
+use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
 
 /// Agreement of two optima, relative to their size (both are sums of nonnegative numbers).
 fn agree(s: f64, reference: f64) -> bool {
@@ -20,13 +20,22 @@ fn check(label: &str, grasp: &Grasp, wrenches: &[Wrench]) -> (usize, usize) {
     let mut cold = Polar::new(grasp.clone()).warm_start(false);
     let (mut ok, mut inf) = (0, 0);
     for (i, w) in wrenches.iter().enumerate() {
-        let reference = reference_s(grasp, w).unwrap_or_else(|e| panic!("{label} #{i}: {e}; {w:?}"));
+        let reference =
+            reference_s(grasp, w).unwrap_or_else(|e| panic!("{label} #{i}: {e}; {w:?}"));
         let a = warm.distribute(w);
         let b = cold.distribute(w);
         match (reference, &a, &b) {
             (Some(r), Ok(a), Ok(b)) => {
-                assert!(agree(a.s, r), "{label} #{i}: warm s = {} reference {r}", a.s);
-                assert!(agree(b.s, r), "{label} #{i}: cold s = {} reference {r}", b.s);
+                assert!(
+                    agree(a.s, r),
+                    "{label} #{i}: warm s = {} reference {r}",
+                    a.s
+                );
+                assert!(
+                    agree(b.s, r),
+                    "{label} #{i}: cold s = {} reference {r}",
+                    b.s
+                );
                 for d in [a, b] {
                     if let Err(e) = verify(grasp.contacts(), w, d, Tolerance::default()) {
                         panic!("{label} #{i}: {e}");
@@ -34,7 +43,11 @@ fn check(label: &str, grasp: &Grasp, wrenches: &[Wrench]) -> (usize, usize) {
                 }
                 ok += 1;
             }
-            (None, Err(sfc_core::DistributeError::Infeasible), Err(sfc_core::DistributeError::Infeasible)) => inf += 1,
+            (
+                None,
+                Err(sfc_core::DistributeError::Infeasible),
+                Err(sfc_core::DistributeError::Infeasible),
+            ) => inf += 1,
             _ => panic!("{label} #{i}: reference {reference:?}, warm {a:?}, cold {b:?}"),
         }
     }
@@ -49,8 +62,11 @@ fn flask_both_models_k_1_to_4() {
     ] {
         let s = flask::scenario(301, model).expect("valid");
         for k in 1..=4 {
-            let g = Grasp::new(s.contacts.clone(), Linearization::new(10, k).expect("valid"))
-                .expect("valid");
+            let g = Grasp::new(
+                s.contacts.clone(),
+                Linearization::new(10, k).expect("valid"),
+            )
+            .expect("valid");
             let (ok, inf) = check(&format!("flask {} K={k}", model.name()), &g, &s.wrenches);
             assert_eq!((ok, inf), (301, 0));
         }
@@ -102,14 +118,21 @@ fn random_grasps_of_every_model_and_mixed() {
         if seed % 3 == 0 {
             wrenches.extend(degenerate_wrenches(1.0));
         }
-        let (ok, inf) = check(&format!("seed {seed} m={m} J={j} K={k} {models:?}"), &g, &wrenches);
+        let (ok, inf) = check(
+            &format!("seed {seed} m={m} J={j} K={k} {models:?}"),
+            &g,
+            &wrenches,
+        );
         grasps += 1;
         feasible += ok;
         infeasible += inf;
     }
     assert!(grasps >= 1000);
     // Not vacuous: both verdicts occur often.
-    assert!(feasible > 1000 && infeasible > 200, "{feasible} feasible, {infeasible} infeasible");
+    assert!(
+        feasible > 1000 && infeasible > 200,
+        "{feasible} feasible, {infeasible} infeasible"
+    );
 }
 
 #[test]

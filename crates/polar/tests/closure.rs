@@ -1,15 +1,27 @@
 //! Principle (ii): force closure, and what a grasp that is not force-closure can still do.
 
-use sfc_core::{DistributeError, Distributor, Grasp, Linearization, Model, Tolerance, Vec3, Wrench, Contact, verify};
+use sfc_core::{
+    Contact, DistributeError, Distributor, Grasp, Linearization, Model, Tolerance, Vec3, Wrench,
+    verify,
+};
 use sfc_polar::{Polar, force_closure};
 use sfc_scenarios::flask;
 
 fn opposed_frictionless() -> Grasp {
     let c = |x: f64| {
-        Contact::new(Vec3::new(x, 0.0, 0.0), Vec3::new(-x, 0.0, 0.0), None, Model::Frictionless)
-            .expect("valid")
+        Contact::new(
+            Vec3::new(x, 0.0, 0.0),
+            Vec3::new(-x, 0.0, 0.0),
+            None,
+            Model::Frictionless,
+        )
+        .expect("valid")
     };
-    Grasp::new(vec![c(20.0), c(-20.0)], Linearization::new(10, 1).expect("valid")).expect("valid")
+    Grasp::new(
+        vec![c(20.0), c(-20.0)],
+        Linearization::new(10, 1).expect("valid"),
+    )
+    .expect("valid")
 }
 
 #[test]
@@ -18,8 +30,11 @@ fn the_flask_is_force_closure() {
         Model::soft_linear(0.2, 0.4).expect("valid"),
         Model::soft_elliptic(0.2, 0.4).expect("valid"),
     ] {
-        let g = Grasp::new(flask::contacts(model).expect("valid"), Linearization::new(10, 1).expect("valid"))
-            .expect("valid");
+        let g = Grasp::new(
+            flask::contacts(model).expect("valid"),
+            Linearization::new(10, 1).expect("valid"),
+        )
+        .expect("valid");
         let c = force_closure(&g).expect("solves");
         assert!(c.force_closure, "{model:?}");
         assert_eq!(c.primitive_wrenches, 36);
@@ -27,7 +42,9 @@ fn the_flask_is_force_closure() {
         assert!(c.moment_margin > 0.0 && c.moment_margin.is_finite());
         // The margin is 1 / p(z): check one direction against a solve.
         let mut p = Polar::new(g.clone());
-        let d = p.distribute(&Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0)).expect("closure");
+        let d = p
+            .distribute(&Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0))
+            .expect("closure");
         let along_z = c.directions[4].1.expect("bounded");
         assert!((d.s - along_z).abs() < 1e-9 * d.s);
     }

@@ -34,7 +34,11 @@ fn paper_step4_gives_a_negative_coefficient_and_the_correction_repairs_it() {
     let d = fixed.distribute(&w).expect("balanceable");
     assert_eq!(d.counters.step4_corrections, 1);
     verify(g.contacts(), &w, &d, Tolerance::default()).expect("corrected forces pass");
-    assert!((d.s - reference).abs() <= 1e-9 * reference, "{} vs {reference}", d.s);
+    assert!(
+        (d.s - reference).abs() <= 1e-9 * reference,
+        "{} vs {reference}",
+        d.s
+    );
 }
 
 #[test]
@@ -42,8 +46,11 @@ fn simplicial_faces_need_no_correction() {
     // The paper's example: J = 10, K = 1, every point of the trajectory.
     let s = sfc_scenarios::flask::scenario(301, Model::soft_linear(0.2, 0.4).expect("valid"))
         .expect("valid");
-    let g = Grasp::new(s.contacts.clone(), Linearization::new(10, 1).expect("valid"))
-        .expect("valid");
+    let g = Grasp::new(
+        s.contacts.clone(),
+        Linearization::new(10, 1).expect("valid"),
+    )
+    .expect("valid");
     let mut paper = Polar::new(g.clone()).step4(Step4::Paper);
     for w in &s.wrenches {
         let d = paper.distribute(w).expect("force-closure");

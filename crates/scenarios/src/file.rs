@@ -262,7 +262,10 @@ mod tests {
     #[test]
     fn missing_mu_is_named() {
         let e = err(&GOOD.replace("\"mu\": 0.2, ", ""));
-        assert_eq!(e.to_string(), "contacts[0].mu: required for model `soft-linear`");
+        assert_eq!(
+            e.to_string(),
+            "contacts[0].mu: required for model `soft-linear`"
+        );
     }
 
     #[test]

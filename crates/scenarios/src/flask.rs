@@ -31,7 +31,11 @@ pub fn contacts(model: Model) -> Result<Vec<Contact>, CoreError> {
         [-8.0, -8.0 * s3, 105.0],
         [-8.0, 8.0 * s3, 105.0],
     ];
-    let nor = [[-1.0, 0.0, 0.0], [0.5, s3 / 2.0, 0.0], [0.5, -s3 / 2.0, 0.0]];
+    let nor = [
+        [-1.0, 0.0, 0.0],
+        [0.5, s3 / 2.0, 0.0],
+        [0.5, -s3 / 2.0, 0.0],
+    ];
     pos.iter()
         .zip(&nor)
         .map(|(p, n)| Contact::new(Vec3::from(*p), Vec3::from(*n), Some(Vec3::z()), model))
@@ -150,7 +154,11 @@ pub struct Pose {
 /// `R_0b = exp(w_2, theta_2) exp(w_1, theta_1) exp(w_0, phi)`, `p_0b = (I - exp(w_2, theta_2)) q`,
 /// with `theta_1 = 2 pi t`, `theta_2 = (2 pi / 3) t`.
 pub fn pose(t: f64) -> Pose {
-    let time = Jet { v: t, d: 1.0, dd: 0.0 };
+    let time = Jet {
+        v: t,
+        d: 1.0,
+        dd: 0.0,
+    };
     let th1 = Jet::c(2.0 * PI) * time;
     let th2 = Jet::c(2.0 * PI / 3.0) * time;
     let (sp, cp) = PHI.sin_cos();
@@ -197,7 +205,9 @@ pub fn finger_wrench(t: f64) -> Wrench {
     let omega_dot = vee_skew(&(rt * r[2]));
     let inertia = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(INERTIA));
     let moment = (inertia * omega_dot + omega.cross(&(inertia * omega))) * 1000.0;
-    Wrench::new(force[0], force[1], force[2], moment[0], moment[1], moment[2])
+    Wrench::new(
+        force[0], force[1], force[2], moment[0], moment[1], moment[2],
+    )
 }
 
 /// The flask trajectory as a scenario: `points` instants from 0 to 3 s inclusive (at least 1; one
@@ -230,7 +240,11 @@ mod tests {
 
     #[test]
     fn jets_match_closed_forms() {
-        let x = Jet { v: 0.7, d: 1.3, dd: -0.4 };
+        let x = Jet {
+            v: 0.7,
+            d: 1.3,
+            dd: -0.4,
+        };
         let s = x.sin();
         assert!((s.d - 0.7_f64.cos() * 1.3).abs() < 1e-15);
         assert!((s.dd - (0.7_f64.cos() * -0.4 - 0.7_f64.sin() * 1.69)).abs() < 1e-15);

@@ -96,7 +96,9 @@ fn wrench_by_finite_differences(t: f64) -> [f64; 6] {
     );
     let inertia = Matrix3::from_diagonal(&Vector3::new(1.1e-4, 1.1e-4, 7.5e-5));
     let moment = (inertia * omega_dot + omega.cross(&(inertia * omega))) * 1000.0;
-    [force[0], force[1], force[2], moment[0], moment[1], moment[2]]
+    [
+        force[0], force[1], force[2], moment[0], moment[1], moment[2],
+    ]
 }
 
 #[test]
@@ -113,12 +115,24 @@ fn newton_euler_matches_finite_differences_along_the_trajectory() {
             // w_ext = -w; central differences with h = 1e-4 s are good to about 1e-6 here.
             let err = (-w_ext[i] - fd[i]).abs();
             worst = worst.max(err);
-            assert!(err < 1e-5, "t = {t}: component {i}: {} vs {}", -w_ext[i], fd[i]);
+            assert!(
+                err < 1e-5,
+                "t = {t}: component {i}: {} vs {}",
+                -w_ext[i],
+                fd[i]
+            );
         }
     }
     // Not vacuous: the wrench varies along the trajectory by much more than the tolerance.
-    let spread = s.wrenches.iter().map(|w| w[4]).fold(f64::NEG_INFINITY, f64::max)
-        - s.wrenches.iter().map(|w| w[4]).fold(f64::INFINITY, f64::min);
+    let spread = s
+        .wrenches
+        .iter()
+        .map(|w| w[4])
+        .fold(f64::NEG_INFINITY, f64::max)
+        - s.wrenches
+            .iter()
+            .map(|w| w[4])
+            .fold(f64::INFINITY, f64::min);
     assert!(spread > 0.1, "spread {spread}");
     assert!(worst < 1e-5);
 }

@@ -24,7 +24,11 @@ use sfc_core::{Grasp, Wrench};
 /// reverse order; last, clarabel's interior-point method on the 1-norm LP.
 pub fn reference_s(grasp: &Grasp, w_ext: &Wrench) -> Result<Option<f64>, String> {
     let cols = grasp.columns();
-    let rmax = grasp.contacts().iter().map(|c| c.position().amax()).fold(0.0_f64, f64::max);
+    let rmax = grasp
+        .contacts()
+        .iter()
+        .map(|c| c.position().amax())
+        .fold(0.0_f64, f64::max);
     let l = if rmax > 0.0 { rmax } else { 1.0 };
     let sc = |r: usize| if r < 3 { 1.0 } else { 1.0 / l };
     let w = DMatrix::from_fn(6, cols.len(), |r, j| cols[j][r] * sc(r));
@@ -47,7 +51,9 @@ pub fn reference_s(grasp: &Grasp, w_ext: &Wrench) -> Result<Option<f64>, String>
     if outside > 1e-9 * c.norm() {
         return Ok(None);
     }
-    let colmax = (0..cols.len()).map(|j| w.column(j).norm()).fold(0.0, f64::max);
+    let colmax = (0..cols.len())
+        .map(|j| w.column(j).norm())
+        .fold(0.0, f64::max);
     let accept = |s: f64| (s * colmax <= 1e8).then_some(s * cn);
     let forward: Vec<usize> = (0..cols.len()).collect();
     match one_norm(&rows, &rhs, &forward) {
@@ -103,7 +109,9 @@ fn one_norm(
 /// LP (24) on microlp: maximize `c^T u` subject to `w_j^T u <= 1`, `u` free; `None` if unbounded.
 fn polar_form(w: &DMatrix<f64>, c: &DVector<f64>) -> Result<Option<f64>, microlp::Error> {
     let mut p = Problem::new(OptimizationDirection::Maximize);
-    let u: Vec<_> = (0..6).map(|r| p.add_var(c[r], (f64::NEG_INFINITY, f64::INFINITY))).collect();
+    let u: Vec<_> = (0..6)
+        .map(|r| p.add_var(c[r], (f64::NEG_INFINITY, f64::INFINITY)))
+        .collect();
     for j in 0..w.ncols() {
         let colmax = w.column(j).amax();
         let expr: Vec<_> = (0..6)

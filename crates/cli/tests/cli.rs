@@ -1,0 +1,200 @@
+//! The `sfc` binary against the contract of DESIGN.md: every test runs the real executable.
+
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn sfc(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sfc"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sfc runs");
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .expect("stdin")
+            .write_all(text.as_bytes())
+            .expect("write");
+    } else {
+        drop(child.stdin.take());
+    }
+    child.wait_with_output().expect("sfc exits")
+}
+
+fn json(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "sfc failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
+fn flask_file(points: &str) -> String {
+    let out = sfc(&["scenario", "flask", "--points", points], None);
+    String::from_utf8(json_ok(out)).expect("utf-8")
+}
+
+fn json_ok(out: Output) -> Vec<u8> {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// Checks a refused input: exit status 2, one line on stderr naming `needle`, no panic.
+fn refused(out: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(err.contains(needle), "stderr should name `{needle}`: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn scenario_flask_gives_the_check_value_at_t0() {
+    let v: Value = serde_json::from_str(&flask_file("301")).expect("JSON");
+    assert_eq!(v["wrenches"].as_array().map(Vec::len), Some(301));
+    assert_eq!(v["times"][300].as_f64(), Some(3.0));
+    let w: Vec<f64> = v["wrenches"][0]
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    // The file holds w_ext = -w; DIGEST.md's check value is w.
+    let expect = [-0.3185, 0.0, 0.9328, 0.0, 0.2884, 0.0];
+    for i in 0..6 {
+        assert!((-w[i] - expect[i]).abs() < 5e-5, "{w:?}");
+    }
+}
+
+#[test]
+fn inspect_shows_36_primitive_wrenches_and_the_printed_grasp_matrices() {
+    let file = flask_file("3");
+    let v = json(&sfc(
+        &["inspect", "-", "--j", "10", "--k", "1"],
+        Some(&file),
+    ));
+    assert_eq!(v["primitive_wrenches"].as_u64(), Some(36));
+    assert_eq!(v["W"].as_array().map(Vec::len), Some(36));
+    assert!(
+        v["W"]
+            .as_array()
+            .expect("W")
+            .iter()
+            .all(|r| r.as_array().map(Vec::len) == Some(6))
+    );
+    let g2 = &v["contacts"][1]["grasp_matrix"];
+    assert_eq!(v["contacts"][1]["edges"].as_u64(), Some(12));
+    // Row 4 of G_2 as DIGEST.md prints it: [-90.93, -13.86, 52.50, 0.50].
+    let row: Vec<f64> = (0..4).map(|k| g2[3][k].as_f64().expect("number")).collect();
+    for (x, p) in row.iter().zip([-90.93, -13.86, 52.50, 0.50]) {
+        assert!((x - p).abs() <= 0.005, "{row:?}");
+    }
+}
+
+#[test]
+fn solve_polar_on_the_flask() {
+    let file = flask_file("31");
+    let v = json(&sfc(
+        &["solve", "-", "--method", "polar", "--j", "10", "--k", "1"],
+        Some(&file),
+    ));
+    assert_eq!(v["method"], "polar");
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 31);
+    assert!((points[0]["s"].as_f64().expect("s") - 15.693).abs() < 5e-4);
+    assert!(points.iter().all(|p| p["status"] == "optimal"));
+    assert_eq!(points[0]["forces"].as_array().map(Vec::len), Some(3));
+    let summary = json(&sfc(
+        &["solve", "-", "--method", "polar", "--summary"],
+        Some(&file),
+    ));
+    assert_eq!(summary["optimal"].as_u64(), Some(31));
+    assert!(summary["s_sum"].as_f64().expect("sum") > 0.0);
+}
+
+const OPPOSED: &str = r#"{"name": "opposed", "contacts": [
+  {"position": [20, 0, 0], "normal": [-1, 0, 0], "model": "frictionless"},
+  {"position": [-20, 0, 0], "normal": [1, 0, 0], "model": "frictionless"}],
+  "wrenches": [[3, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0]]}"#;
+
+#[test]
+fn closure_of_the_flask_and_of_two_opposed_frictionless_fingers() {
+    let file = flask_file("2");
+    let v = json(&sfc(&["closure", "-"], Some(&file)));
+    assert_eq!(v["force_closure"], true);
+    let v = json(&sfc(&["closure", "-"], Some(OPPOSED)));
+    assert_eq!(v["force_closure"], false);
+    assert_eq!(v["primitive_wrenches"].as_u64(), Some(2));
+}
+
+#[test]
+fn a_grasp_that_is_not_force_closure_solves_what_it_can() {
+    let v = json(&sfc(&["solve", "-", "--method", "polar"], Some(OPPOSED)));
+    let p = v["points"].as_array().expect("points");
+    assert_eq!(p[0]["status"], "optimal");
+    assert!((p[0]["s"].as_f64().expect("s") - 3.0).abs() < 1e-12);
+    assert_eq!(p[1]["status"], "infeasible");
+    assert!(p[1]["s"].is_null());
+    assert_eq!(p[2]["status"], "optimal");
+    assert_eq!(p[2]["s"].as_f64(), Some(0.0));
+}
+
+const GOOD: &str = r#"{"name": "one", "contacts": [
+  {"position": [16, 0, 105], "normal": [-1, 0, 0], "tangent": [0, 0, 1],
+   "model": "soft-linear", "mu": 0.2, "mu_s": 0.4}],
+  "wrenches": [[-0.3185, 0, 0.9328, 0, 0.2884, 0]]}"#;
+
+#[test]
+fn bad_scenario_files_are_refused_with_the_field_named() {
+    let cases = [
+        (GOOD.replace("\"mu_s\"", "\"mu_z\""), "mu_z"),
+        (GOOD.replace("\"mu\": 0.2, ", ""), "contacts[0].mu"),
+        (GOOD.replace("0.2884, 0]", "0.2884]"), "wrenches[0]"),
+        (GOOD[..40].to_string(), "EOF"),
+        ("not json".to_string(), "expected"),
+    ];
+    for (text, needle) in &cases {
+        for cmd in ["inspect", "closure"] {
+            refused(&sfc(&[cmd, "-"], Some(text)), needle);
+        }
+        refused(
+            &sfc(&["solve", "-", "--method", "polar"], Some(text)),
+            needle,
+        );
+    }
+}
+
+#[test]
+fn bad_flags_are_refused() {
+    refused(&sfc(&["inspect", "-", "--j", "2"], Some(GOOD)), "--j");
+    refused(&sfc(&["inspect", "-", "--k", "0"], Some(GOOD)), "--k");
+    refused(
+        &sfc(&["solve", "-", "--method", "simplex"], Some(GOOD)),
+        "--method",
+    );
+    refused(
+        &sfc(
+            &["solve", "-", "--method", "polar", "--backend", "x"],
+            Some(GOOD),
+        ),
+        "--backend",
+    );
+    refused(&sfc(&["scenario", "flask", "--mu", "-1"], None), "--mu");
+    refused(
+        &sfc(&["scenario", "flask", "--points", "0"], None),
+        "--points",
+    );
+    refused(
+        &sfc(&["inspect", "/nonexistent/file.json"], None),
+        "/nonexistent/file.json",
+    );
+}
