@@ -203,6 +203,26 @@ fn ratio_pass(
     tmax
 }
 
+/// From this many columns on, cold solves start with [`PolarLp::primal_cold`]; below it the walk
+/// from `u = 0` is faster (measured on the bench family: the two cross between 1 000 and 4 000).
+const PRIMAL_COLD_MIN: usize = 2048;
+
+/// Basis index of the first artificial column of [`PolarLp::primal_cold`].
+const ARTIFICIAL: usize = usize::MAX - 8;
+
+/// `out_j = w_j^T v` for the columns `range`: the pricing pass, six multiply-adds per column.
+fn price_pass(rows: &[Vec<f64>; 6], v: &V6, out: &mut [f64], range: std::ops::Range<usize>) {
+    let (lo, hi) = (range.start, range.end.min(out.len()).min(rows[0].len()));
+    let n = hi.saturating_sub(lo);
+    let (r0, r1, r2) = (&rows[0][lo..hi], &rows[1][lo..hi], &rows[2][lo..hi]);
+    let (r3, r4, r5) = (&rows[3][lo..hi], &rows[4][lo..hi], &rows[5][lo..hi]);
+    let out = &mut out[lo..hi];
+    for i in 0..n {
+        out[i] =
+            r0[i] * v[0] + r1[i] * v[1] + r2[i] * v[2] + r3[i] * v[3] + r4[i] * v[4] + r5[i] * v[5];
+    }
+}
+
 /// What one pivot at a vertex did.
 enum VertexStep {
     Optimal,
@@ -248,6 +268,8 @@ pub struct PolarLp {
     steps: Vec<f64>,
     pivots_buf: Vec<f64>,
     pivots: u64,
+    passes: u64,
+    fallbacks: u64,
 }
 
 /// Product-form updates of `B^-1` between refactorizations.
@@ -294,6 +316,8 @@ impl PolarLp {
             steps: Vec::new(),
             pivots_buf: Vec::new(),
             pivots: 0,
+            passes: 0,
+            fallbacks: 0,
         })
     }
 
@@ -318,6 +342,16 @@ impl PolarLp {
     /// The row scaling: `c_scaled = scale .* c`.
     pub fn scale(&self) -> &V6 {
         &self.scale
+    }
+
+    /// Passes over all columns in the last solve (ratio tests, pricing, Step 3).
+    pub fn passes(&self) -> u64 {
+        self.passes
+    }
+
+    /// Cold solves so far that the primal simplex handed to the walk from `u = 0`.
+    pub fn fallbacks(&self) -> u64 {
+        self.fallbacks
     }
 
     /// Active-set changes in the last solve.
@@ -350,6 +384,17 @@ impl PolarLp {
         let c: V6 = std::array::from_fn(|i| c_unscaled[i] * self.scale[i]);
         let cnorm = norm(&c);
         self.pivots = 0;
+        self.passes = 0;
+        if self.k == 0 && cnorm > 0.0 && self.len() >= PRIMAL_COLD_MIN {
+            // Cold on a large grasp: the primal simplex on the 1-norm LP prices a cache-sized
+            // segment of W per pivot instead of running a ratio test over all of it; it hands
+            // over to the walk below only on rank-deficient or doubtful cases.
+            if let Some(outcome) = self.primal_cold(&c)? {
+                return Ok(outcome);
+            }
+            self.fallbacks += 1;
+            self.reset();
+        }
         let mut degenerate = 0u32;
         loop {
             if self.pivots > self.settings.max_pivots {
@@ -421,6 +466,267 @@ impl PolarLp {
         }
     }
 
+    /// A column of the basis of [`PolarLp::primal_cold`]: a real column, or artificial `i`
+    /// (`sign * e_i`).
+    fn basis_column(&self, idx: usize, signs: &V6) -> V6 {
+        if idx >= ARTIFICIAL {
+            let i = idx - ARTIFICIAL;
+            let mut e = [0.0; 6];
+            e[i] = signs[i];
+            e
+        } else {
+            self.column(idx)
+        }
+    }
+
+    /// Cold start by the two-phase primal simplex on the 1-norm LP `min 1^T lambda, W lambda = c,
+    /// lambda >= 0` (the dual of (24)), from the basis of six artificial columns `sign(c_i) e_i`.
+    ///
+    /// Each pivot prices all columns in one vectorized pass of `w_j^T v` (no division) and keeps
+    /// the eight most negative reduced costs; minor pivots re-price only those until none is left
+    /// (multiple pricing), so a pass over `W` serves several pivots. The ratio test runs over the
+    /// six basic variables. At the optimum the basis is a vertex `u = B^-T 1` of `Q*` with
+    /// `lambda >= 0`, the state the warm start continues from.
+    ///
+    /// Returns `None` (and the caller walks from `u = 0` instead) when an artificial column cannot
+    /// leave the basis (`W` of rank below 6) or the numbers look doubtful.
+    fn primal_cold(&mut self, c: &V6) -> Result<Option<Outcome>, LpError> {
+        let n = self.len();
+        let signs: V6 = c.map(|x| if x < 0.0 { -1.0 } else { 1.0 });
+        let mut basis = [0usize; 6];
+        let mut lam = [0.0; 6];
+        for i in 0..6 {
+            basis[i] = ARTIFICIAL + i;
+            lam[i] = c[i].abs();
+            self.binv[i] = [0.0; 6];
+            self.binv[i][i] = signs[i];
+        }
+        let cabs: f64 = c.iter().map(|x| x.abs()).sum();
+        let rc_tol = 1e-9;
+        let mut phase = 1;
+        let mut degenerate = 0u32;
+        let mut updates = 0u32;
+        const CANDIDATES: usize = 16;
+        let mut cand: Vec<usize> = Vec::with_capacity(CANDIDATES);
+        // Segments of about 8192 columns (384 KiB of W): small grasps price everything at once.
+        let segments = n.div_ceil(8192).max(1);
+        let seg_len = n.div_ceil(segments);
+        let (mut segment, mut clean) = (0usize, 0usize);
+        self.steps.resize(n, 0.0);
+        loop {
+            if self.pivots > self.settings.max_pivots {
+                return Err(LpError::PivotLimit(self.settings.max_pivots));
+            }
+            let bland = degenerate >= self.settings.bland_after;
+            // v = B^-T c_B: phase 1 costs 1 on artificials, phase 2 costs 1 on real columns.
+            let cost = |idx: usize| -> f64 {
+                match (phase, idx >= ARTIFICIAL) {
+                    (1, true) | (2, false) => 1.0,
+                    _ => 0.0,
+                }
+            };
+            let mut v = [0.0; 6];
+            for i in 0..6 {
+                let cb = cost(basis[i]);
+                if cb != 0.0 {
+                    for r in 0..6 {
+                        v[r] += cb * self.binv[i][r];
+                    }
+                }
+            }
+            let real_cost = if phase == 1 { 0.0 } else { 1.0 };
+            let threshold = real_cost + rc_tol;
+            // Re-price the candidates of the last pass; a full pass when none is left.
+            let mut entering: Option<(usize, f64)> = None;
+            if !bland {
+                for &j in &cand {
+                    let b = dot(&self.column(j), &v);
+                    if b > threshold && entering.is_none_or(|(_, e)| b > e) {
+                        entering = Some((j, b));
+                    }
+                }
+            }
+            // Partial pricing: one segment of the columns per pass (a segment fits in cache);
+            // optimality needs a sweep of every segment with no candidate under the same v.
+            while entering.is_none() && clean < segments {
+                let lo = segment * seg_len;
+                let hi = (lo + seg_len).min(n);
+                price_pass(&self.rows, &v, &mut self.steps, lo..hi);
+                self.passes += 1;
+                segment = (segment + 1) % segments;
+                cand.clear();
+                let mut worst = threshold;
+                for j in lo..hi {
+                    let b = self.steps[j];
+                    if b > threshold {
+                        if bland {
+                            cand.push(j);
+                            break;
+                        }
+                        if cand.len() < CANDIDATES {
+                            cand.push(j);
+                            if cand.len() == CANDIDATES {
+                                worst = cand
+                                    .iter()
+                                    .map(|&k| self.steps[k])
+                                    .fold(f64::INFINITY, f64::min);
+                            }
+                        } else if b > worst {
+                            let (pos, _) = cand
+                                .iter()
+                                .enumerate()
+                                .map(|(p, &k)| (p, self.steps[k]))
+                                .fold((0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+                            cand[pos] = j;
+                            worst = cand
+                                .iter()
+                                .map(|&k| self.steps[k])
+                                .fold(f64::INFINITY, f64::min);
+                        }
+                    }
+                }
+                entering = cand.iter().map(|&j| (j, self.steps[j])).fold(
+                    None,
+                    |m: Option<(usize, f64)>, x| match m {
+                        Some(best) if best.1 >= x.1 => Some(best),
+                        _ => Some(x),
+                    },
+                );
+                if entering.is_none() {
+                    clean += 1;
+                }
+            }
+            let Some((q, _)) = entering else {
+                if phase == 2 {
+                    break;
+                }
+                // End of phase 1: infeasible if the artificials still carry the wrench.
+                let art: f64 = (0..6)
+                    .filter(|&i| basis[i] >= ARTIFICIAL)
+                    .map(|i| lam[i])
+                    .sum();
+                if art > 1e-9 * cabs {
+                    return Ok(None);
+                }
+                // Drive the artificials at level zero out of the basis.
+                for i in 0..6 {
+                    if basis[i] < ARTIFICIAL {
+                        continue;
+                    }
+                    let rho = self.binv[i];
+                    price_pass(&self.rows, &rho, &mut self.steps, 0..n);
+                    self.passes += 1;
+                    let best = self
+                        .steps
+                        .iter()
+                        .enumerate()
+                        .filter(|(j, _)| !basis.contains(j))
+                        .fold(None, |m: Option<(usize, f64)>, (j, &x)| match m {
+                            Some(b) if b.1 >= x.abs() => Some(b),
+                            _ => Some((j, x.abs())),
+                        });
+                    match best {
+                        Some((j, a)) if a > 1e-9 * self.wmax => {
+                            let w = self.column(j);
+                            let alpha: V6 = std::array::from_fn(|r| dot(&self.binv[r], &w));
+                            self.pivot_basis(i, &alpha);
+                            basis[i] = j;
+                            lam[i] = 0.0;
+                            self.pivots += 1;
+                        }
+                        _ => return Ok(None),
+                    }
+                }
+                phase = 2;
+                cand.clear();
+                clean = 0;
+                continue;
+            };
+            // Ratio test over the basis.
+            let w = self.column(q);
+            let alpha: V6 = std::array::from_fn(|r| dot(&self.binv[r], &w));
+            let amax = alpha.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+            let mut leave: Option<(usize, f64)> = None;
+            for i in 0..6 {
+                if alpha[i] > 1e-9 * amax {
+                    let t = lam[i].max(0.0) / alpha[i];
+                    leave = match leave {
+                        None => Some((i, t)),
+                        Some((_, tb)) if t < tb - 1e-15 * tb.abs() => Some((i, t)),
+                        Some((b, tb)) if t <= tb + 1e-15 * tb.abs() => {
+                            let better = if bland {
+                                basis[i] < basis[b]
+                            } else {
+                                alpha[i] > alpha[b]
+                            };
+                            if better { Some((i, t)) } else { Some((b, tb)) }
+                        }
+                        keep => keep,
+                    };
+                }
+            }
+            let Some((p, theta)) = leave else {
+                return Ok(None);
+            };
+            for i in 0..6 {
+                lam[i] -= theta * alpha[i];
+            }
+            lam[p] = theta;
+            self.pivot_basis(p, &alpha);
+            basis[p] = q;
+            cand.retain(|&j| j != q);
+            clean = 0;
+            degenerate = if theta == 0.0 { degenerate + 1 } else { 0 };
+            self.pivots += 1;
+            updates += 1;
+            if updates >= REFACTOR_EVERY {
+                let b = nalgebra::Matrix6::from_fn(|r, i| self.basis_column(basis[i], &signs)[r]);
+                let inv = b.try_inverse().ok_or(LpError::Dependent)?;
+                self.binv = std::array::from_fn(|i| std::array::from_fn(|r| inv[(i, r)]));
+                lam = std::array::from_fn(|i| dot(&self.binv[i], c));
+                updates = 0;
+            }
+        }
+        // Optimal: the basis is a vertex of Q*.
+        self.active = basis;
+        self.k = 6;
+        self.binv_valid = true;
+        self.updates = updates;
+        let mut u = [0.0; 6];
+        for i in 0..6 {
+            for r in 0..6 {
+                u[r] += self.binv[i][r];
+            }
+        }
+        self.u = u;
+        // Hand over only a clean answer: recompute lambda from B^-1 and check its sign.
+        let lambda: V6 = std::array::from_fn(|i| dot(&self.binv[i], c));
+        let total: f64 = lambda.iter().map(|l| l.abs()).sum();
+        if lambda
+            .iter()
+            .any(|&l| l < -self.settings.multiplier_tol * total)
+        {
+            return Ok(None);
+        }
+        self.lambda = lambda.map(|l| l.max(0.0));
+        self.face_valid = false;
+        Ok(Some(Outcome::Optimal))
+    }
+
+    /// Replaces basis position `p` in `B^-1` given `alpha = B^-1 w` of the entering column.
+    fn pivot_basis(&mut self, p: usize, alpha: &V6) {
+        let pivot_row = self.binv[p].map(|x| x / alpha[p]);
+        for i in 0..6 {
+            if i != p {
+                let f = alpha[i];
+                for (x, y) in self.binv[i].iter_mut().zip(&pivot_row) {
+                    *x -= f * y;
+                }
+            }
+        }
+        self.binv[p] = pivot_row;
+    }
+
     /// `y = Q^T c` and `d = c - Q y`, projected twice for accuracy.
     fn project(&self, c: &V6) -> (V6, V6) {
         let mut y = [0.0; 6];
@@ -486,16 +792,7 @@ impl PolarLp {
         // Product-form update: column p of B becomes w_j; alpha = B^-1 w_j, alpha_p = a.
         let w = self.column(j);
         let alpha: V6 = std::array::from_fn(|i| dot(&self.binv[i], &w));
-        let pivot_row = self.binv[p].map(|x| x / alpha[p]);
-        for i in 0..6 {
-            if i != p {
-                let f = alpha[i];
-                for (x, y) in self.binv[i].iter_mut().zip(&pivot_row) {
-                    *x -= f * y;
-                }
-            }
-        }
-        self.binv[p] = pivot_row;
+        self.pivot_basis(p, &alpha);
         self.active[p] = j;
         self.face_valid = false;
         self.updates += 1;
@@ -530,6 +827,7 @@ impl PolarLp {
         let n = self.len();
         self.steps.resize(n, 0.0);
         self.pivots_buf.resize(n, 0.0);
+        self.passes += 1;
         let tmax = ratio_pass(
             &self.rows,
             d,

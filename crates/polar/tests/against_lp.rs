@@ -158,3 +158,53 @@ fn symmetric_rings_are_degenerate_and_still_agree() {
     }
     assert_eq!(count, 60);
 }
+
+/// Grasps with at least 2048 primitive wrenches take the primal cold path (partial pricing);
+/// frictionless fingers on a sphere (W of rank 3) exercise its hand-over to the walk from u = 0.
+#[test]
+fn large_grasps_take_the_primal_cold_path_and_still_agree() {
+    let mut rng = generate::rng(77);
+    let mut checked = 0;
+    for seed in 0..24u64 {
+        let kind = ModelKind::ALL[(seed % 4) as usize];
+        let (m, j, k) = match kind {
+            ModelKind::Frictionless => (2048 + seed as usize, 3, 1),
+            ModelKind::Point => (4 + seed as usize % 5, 520, 1),
+            ModelKind::SoftLinear => (3 + seed as usize % 4, 700, 1),
+            ModelKind::SoftElliptic => (3 + seed as usize % 4, 40, 12),
+        };
+        let models = if seed % 8 == 7 {
+            ModelKind::ALL.to_vec()
+        } else {
+            vec![kind]
+        };
+        let shape = [
+            Shape::Sphere { radius: 40.0 },
+            Shape::Cylinder {
+                radius: 25.0,
+                half_height: 60.0,
+            },
+            Shape::Box {
+                half: [20.0, 35.0, 50.0],
+            },
+        ][(seed % 3) as usize];
+        let spec = GraspSpec {
+            models,
+            ..GraspSpec::new(shape, m, kind)
+        };
+        let contacts = spec.sample(&mut rng).expect("valid spec");
+        let g = Grasp::new(contacts, Linearization::new(j, k).expect("valid")).expect("valid");
+        if g.len() < 2048 {
+            continue;
+        }
+        let mut wrenches = generate::wrenches(&mut rng, 3, 2.0, 80.0);
+        wrenches.extend(degenerate_wrenches(1.0).into_iter().step_by(3));
+        check(
+            &format!("large seed {seed} ml={} {kind:?}", g.len()),
+            &g,
+            &wrenches,
+        );
+        checked += 1;
+    }
+    assert!(checked >= 20, "{checked}");
+}

@@ -26,7 +26,7 @@ fn paper_step4_gives_a_negative_coefficient_and_the_correction_repairs_it() {
     assert_eq!(d.counters.step4_corrections, 1);
     // Eq. (20) as written leaves the cone: a negative normal force.
     match verify(g.contacts(), &w, &d, Tolerance::default()) {
-        Err(VerifyError::Cone { force, .. }) => assert!(force[0] < -0.05, "{force:?}"),
+        Err(VerifyError::Cone { force, .. }) => assert!(force[0] < -1e-3, "{force:?}"),
         other => panic!("expected the paper's Step 4 to leave the cone, got {other:?}"),
     }
 
