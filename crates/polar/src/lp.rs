@@ -24,6 +24,14 @@
 //! 1-norm LP). **Phase 1** is the walk from `u = 0`: at most 6 moves reach a vertex, and a grasp
 //! whose `W` has rank below 6 simply never fills `A` (no artificial variables, no redundant rows).
 //!
+//! **Cold starts** come in two kinds, both without information from earlier wrenches:
+//! - small grasps (below [`PRIMAL_COLD_MIN`] columns) keep a few vertices of `Q*` computed once
+//!   per grasp ([`PolarLp::prepare_starts`]) and start at the one with the best objective, a few
+//!   pivots from the optimum (without them, [`PolarLp::reset`] then phase 1 from `u = 0`);
+//! - large grasps run the primal simplex on the 1-norm LP from an artificial basis
+//!   ([`PolarLp::primal_cold`], private), which prices one cache-sized segment of `W` per pivot
+//!   instead of a ratio test over all of it, and hand its optimal basis to the walk above.
+//!
 //! **Warm start**: `Q*` depends on the grasp only, so the last point `u` and its set `A` stay
 //! feasible for every new `c`; along a trajectory the next solve starts there and usually needs no
 //! pass over the columns at all (one 6x6 triangular solve shows that `A` is still optimal).
@@ -203,9 +211,10 @@ fn ratio_pass(
     tmax
 }
 
-/// From this many columns on, cold solves start with [`PolarLp::primal_cold`]; below it the walk
-/// from `u = 0` is faster (measured on the bench family: the two cross between 1 000 and 4 000).
-const PRIMAL_COLD_MIN: usize = 2048;
+/// From this many columns on, cold solves start with [`PolarLp::primal_cold`]; below it a walk
+/// from a saved start vertex (or from `u = 0`) is faster (measured on the bench family: the
+/// phase-1 walk and the primal simplex cross between 1 000 and 4 000 columns).
+pub const PRIMAL_COLD_MIN: usize = 2048;
 
 /// Basis index of the first artificial column of [`PolarLp::primal_cold`].
 const ARTIFICIAL: usize = usize::MAX - 8;
@@ -270,6 +279,17 @@ pub struct PolarLp {
     pivots: u64,
     passes: u64,
     fallbacks: u64,
+    /// Vertices of `Q*` computed once per grasp ([`PolarLp::prepare_starts`]); a cold solve
+    /// starts at the one with the best objective.
+    starts: Vec<Start>,
+}
+
+/// A saved vertex of `Q*`: the point, its active columns and `B^-1`.
+#[derive(Debug, Clone)]
+struct Start {
+    u: V6,
+    active: [usize; 6],
+    binv: [V6; 6],
 }
 
 /// Product-form updates of `B^-1` between refactorizations.
@@ -318,6 +338,7 @@ impl PolarLp {
             pivots: 0,
             passes: 0,
             fallbacks: 0,
+            starts: Vec::new(),
         })
     }
 
@@ -342,6 +363,77 @@ impl PolarLp {
     /// The row scaling: `c_scaled = scale .* c`.
     pub fn scale(&self) -> &V6 {
         &self.scale
+    }
+
+    /// Grasp-only work for fast cold solves: the optimal vertices of (24) for the twelve
+    /// directions `+-e_i` and the eight `(+-1, +-1, +-1)` force and moment corners (in scaled
+    /// coordinates). A cold solve then starts at the saved vertex with the largest `c^T u`,
+    /// usually a few pivots from the optimum, instead of running phase 1 from `u = 0`. Vertices
+    /// of `Q*` do not depend on the wrench, so every start is feasible for every wrench. Grasps
+    /// without vertices (rank of `W` below 6) keep no starts.
+    ///
+    /// Large grasps (from [`PRIMAL_COLD_MIN`] columns) keep none: their cold solves use the primal
+    /// simplex with partial pricing, which needs no start.
+    pub fn prepare_starts(&mut self) -> Result<(), LpError> {
+        self.starts.clear();
+        if self.len() >= PRIMAL_COLD_MIN {
+            return Ok(());
+        }
+        let mut dirs: Vec<V6> = Vec::new();
+        for i in 0..6 {
+            for sign in [1.0, -1.0] {
+                let mut z = [0.0; 6];
+                z[i] = sign;
+                dirs.push(z);
+            }
+        }
+        for bits in 0..8u32 {
+            let sg = |b: u32| if bits >> b & 1 == 1 { -1.0 } else { 1.0 };
+            dirs.push([sg(0), sg(1), sg(2), 0.0, 0.0, 0.0]);
+            dirs.push([0.0, 0.0, 0.0, sg(0), sg(1), sg(2)]);
+        }
+        let mut starts = Vec::new();
+        self.starts.clear();
+        for z in dirs {
+            self.reset();
+            // z is in scaled coordinates: undo the scaling that solve() applies.
+            let unscaled: V6 = std::array::from_fn(|i| z[i] / self.scale[i]);
+            if self.solve(&unscaled)? == Outcome::Optimal && self.k == 6 && self.binv_valid {
+                starts.push(Start {
+                    u: self.u,
+                    active: self.active,
+                    binv: self.binv,
+                });
+            }
+        }
+        self.starts = starts;
+        self.reset();
+        Ok(())
+    }
+
+    /// Loads the saved start with the best objective for `c` (scaled); false if there is none.
+    fn load_start(&mut self, c: &V6) -> bool {
+        let best = self.starts.iter().map(|st| dot(&st.u, c)).enumerate().fold(
+            None,
+            |m: Option<(usize, f64)>, x| match m {
+                Some(b) if b.1 >= x.1 => Some(b),
+                _ => Some(x),
+            },
+        );
+        match best {
+            Some((i, _)) => {
+                let st = &self.starts[i];
+                self.u = st.u;
+                self.active = st.active;
+                self.binv = st.binv;
+                self.k = 6;
+                self.binv_valid = true;
+                self.updates = 0;
+                self.face_valid = false;
+                true
+            }
+            None => false,
+        }
     }
 
     /// Passes over all columns in the last solve (ratio tests, pricing, Step 3).
@@ -385,6 +477,9 @@ impl PolarLp {
         let cnorm = norm(&c);
         self.pivots = 0;
         self.passes = 0;
+        if self.k == 0 && cnorm > 0.0 && !self.starts.is_empty() {
+            self.load_start(&c);
+        }
         if self.k == 0 && cnorm > 0.0 && self.len() >= PRIMAL_COLD_MIN {
             // Cold on a large grasp: the primal simplex on the 1-norm LP prices a cache-sized
             // segment of W per pivot instead of running a ratio test over all of it; it hands
@@ -508,8 +603,8 @@ impl PolarLp {
         let mut updates = 0u32;
         const CANDIDATES: usize = 16;
         let mut cand: Vec<usize> = Vec::with_capacity(CANDIDATES);
-        // Segments of about 8192 columns (384 KiB of W): small grasps price everything at once.
-        let segments = n.div_ceil(8192).max(1);
+        // Segments of about 4096 columns (192 KiB of W, measured best of 2048..16384 at ml = 10^5).
+        let segments = n.div_ceil(4096).max(1);
         let seg_len = n.div_ceil(segments);
         let (mut segment, mut clean) = (0usize, 0usize);
         self.steps.resize(n, 0.0);

@@ -42,11 +42,16 @@ impl Polar {
 
     /// The method with explicit solver settings, validated here.
     pub fn with_settings(grasp: Grasp, settings: Settings) -> Result<Self, SettingsError> {
-        let lp = PolarLp::new(
+        let mut lp = PolarLp::new(
             grasp.columns(),
             sfc_core::characteristic_length(grasp.contacts()),
             settings,
         )?;
+        // Grasp-only work: the start vertices of cold solves. A failure here only means cold
+        // solves run phase 1 from u = 0.
+        if lp.prepare_starts().is_err() {
+            lp.reset();
+        }
         Ok(Polar {
             grasp,
             lp,
