@@ -16,8 +16,15 @@ fn flask(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("flask-J10-K1");
     group.throughput(Throughput::Elements(wrenches.len() as u64));
-    for (name, warm) in [("polar-cold", false), ("polar-warm", true)] {
+    for (name, warm, starts) in [
+        ("polar-cold", false, true),
+        ("polar-cold-from-origin", false, false),
+        ("polar-warm", true, true),
+    ] {
         let mut p = Polar::new(g.clone()).warm_start(warm);
+        if !starts {
+            p = p.without_starts();
+        }
         group.bench_function(name, |b| {
             b.iter(|| {
                 let mut total = 0.0;

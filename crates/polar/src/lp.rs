@@ -342,7 +342,9 @@ impl PolarLp {
         })
     }
 
-    /// Forgets the warm start: the next solve begins at `u = 0` (phase 1).
+    /// Forgets the warm start: the next solve begins at the best saved start vertex if the grasp
+    /// has some ([`PolarLp::prepare_starts`]), else by phase 1 from `u = 0` (or the primal simplex
+    /// on large grasps).
     pub fn reset(&mut self) {
         self.u = [0.0; 6];
         self.k = 0;
@@ -409,6 +411,13 @@ impl PolarLp {
         self.starts = starts;
         self.reset();
         Ok(())
+    }
+
+    /// Drops the saved start vertices: cold solves then run phase 1 from `u = 0`, as the paper's
+    /// algorithm does at every point.
+    pub fn clear_starts(&mut self) {
+        self.starts.clear();
+        self.reset();
     }
 
     /// Loads the saved start with the best objective for `c` (scaled); false if there is none.

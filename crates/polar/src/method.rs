@@ -77,6 +77,13 @@ impl Polar {
         self
     }
 
+    /// Drops the grasp's start vertices, so that cold solves run phase 1 from `u = 0` (for
+    /// measuring what the start vertices buy).
+    pub fn without_starts(mut self) -> Self {
+        self.lp.clear_starts();
+        self
+    }
+
     /// The grasp.
     pub fn grasp(&self) -> &Grasp {
         &self.grasp
