@@ -55,7 +55,8 @@ enum Command {
         /// The method.
         #[arg(long, value_enum)]
         method: Method,
-        /// The method's solver backend (l1lp only).
+        /// The method's solver backend (l1lp only): microlp (default), clarabel, highs (with the
+        /// cargo feature `highs`).
         #[arg(long)]
         backend: Option<String>,
         #[command(flatten)]
@@ -225,12 +226,34 @@ fn method_for(g: Grasp, a: &SolveArgs) -> Result<Box<dyn Distributor>, Failure> 
             };
             Ok(Box::new(Polar::new(g).step4(step4)))
         }
-        Method::L1lp => Err(input(
-            "--method: `l1lp` is not available in this build yet (issue 4)",
-        )),
-        Method::Socp => Err(input(
-            "--method: `socp` is not available in this build yet (issue 5)",
-        )),
+        Method::L1lp => {
+            let name = a.backend.as_deref().unwrap_or("microlp");
+            match sfc_l1lp::backend(name, g) {
+                Some(Ok(m)) => Ok(m),
+                Some(Err(e)) => Err(Failure::Internal(format!("l1lp-{name}: {e}"))),
+                None => {
+                    let known = if name == "highs" {
+                        " (HiGHS is behind the cargo feature `highs`: rebuild with --features highs)"
+                    } else {
+                        ""
+                    };
+                    Err(input(format!(
+                        "--backend: `{name}` is not compiled in; available: {}{known}",
+                        sfc_l1lp::BACKENDS.join(", ")
+                    )))
+                }
+            }
+        }
+        Method::Socp => {
+            if let Some(b) = &a.backend {
+                return Err(input(format!(
+                    "--backend: the socp method has one solver, clarabel (got `{b}`)"
+                )));
+            }
+            sfc_socp::Socp::new(g.contacts().to_vec())
+                .map(|m| Box::new(m) as Box<dyn Distributor>)
+                .map_err(|e| Failure::Internal(format!("socp: {e}")))
+        }
     }
 }
 

@@ -198,3 +198,58 @@ fn bad_flags_are_refused() {
         "/nonexistent/file.json",
     );
 }
+
+#[test]
+fn every_method_solves_the_flask_and_agrees_on_the_opposed_fingers() {
+    let file = flask_file("11");
+    let polar = json(&sfc(
+        &["solve", "-", "--method", "polar", "--j", "10", "--k", "1"],
+        Some(&file),
+    ));
+    let l1lp = json(&sfc(
+        &["solve", "-", "--method", "l1lp", "--j", "10", "--k", "1"],
+        Some(&file),
+    ));
+    let socp = json(&sfc(&["solve", "-", "--method", "socp"], Some(&file)));
+    for i in 0..11 {
+        let p = polar["points"][i]["s"].as_f64().expect("s");
+        let l = l1lp["points"][i]["s"].as_f64().expect("s");
+        let e = socp["points"][i]["s"].as_f64().expect("s");
+        assert!((p - l).abs() <= 1e-7 * p, "{p} vs {l}");
+        assert!(e <= p * (1.0 + 1e-8), "exact {e} above linearized {p}");
+    }
+    for method in ["l1lp", "socp"] {
+        let v = json(&sfc(&["solve", "-", "--method", method], Some(OPPOSED)));
+        let p = v["points"].as_array().expect("points");
+        assert_eq!(p[0]["status"], "optimal", "{method}");
+        assert_eq!(p[1]["status"], "infeasible", "{method}");
+        assert!(p[1]["s"].is_null());
+    }
+}
+
+#[test]
+fn a_backend_that_is_not_compiled_in_is_a_clear_error() {
+    refused(
+        &sfc(
+            &["solve", "-", "--method", "l1lp", "--backend", "cplex"],
+            Some(GOOD),
+        ),
+        "--backend",
+    );
+    if !cfg!(feature = "highs") {
+        refused(
+            &sfc(
+                &["solve", "-", "--method", "l1lp", "--backend", "highs"],
+                Some(GOOD),
+            ),
+            "highs",
+        );
+    }
+    refused(
+        &sfc(
+            &["solve", "-", "--method", "socp", "--backend", "mosek"],
+            Some(GOOD),
+        ),
+        "--backend",
+    );
+}

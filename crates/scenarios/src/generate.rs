@@ -230,8 +230,14 @@ pub fn wrenches(rng: &mut impl Rng, n: usize, force_scale: f64, moment_scale: f6
 pub fn ring(m: usize, radius: f64, height: f64, model: Model) -> Result<Vec<Contact>, CoreError> {
     (0..m)
         .map(|i| {
-            let a = 2.0 * PI * i as f64 / m as f64;
-            let (s, c) = a.sin_cos();
+            // Quarter turns exactly, so that opposed fingers are exactly opposed.
+            let (s, c) = match (4 * i % m == 0).then_some(4 * i / m % 4) {
+                Some(0) => (0.0, 1.0),
+                Some(1) => (1.0, 0.0),
+                Some(2) => (0.0, -1.0),
+                Some(3) => (-1.0, 0.0),
+                _ => (2.0 * PI * i as f64 / m as f64).sin_cos(),
+            };
             Contact::new(
                 Vec3::new(radius * c, radius * s, height),
                 Vec3::new(-c, -s, 0.0),

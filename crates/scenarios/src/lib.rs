@@ -3,12 +3,14 @@
 //! - [`Scenario`]: the scenario file of DESIGN.md (a contract), loaded with every error naming its
 //!   field and index;
 //! - [`flask`]: the paper's whirling flask (section 4), Newton-Euler differentiated exactly;
-//! - [`generate`]: seeded random grasps on a sphere, cylinder or box, random wrenches, symmetric rings.
+//! - [`generate`]: seeded random grasps on a sphere, cylinder or box, random wrenches, symmetric rings;
+//! - [`suite`]: the agreement suite, the one scenario set on which all methods are compared.
 //!
 //! Every method, bench and study draws its inputs from here, so they all solve the same problems.
 
 mod file;
 pub mod flask;
 pub mod generate;
+pub mod suite;
 
 pub use file::{Scenario, ScenarioError};

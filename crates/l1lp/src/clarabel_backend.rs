@@ -1,0 +1,153 @@
+//! The 1-norm LP on clarabel's interior-point method.
+
+use crate::reduce::Reduced;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
+    SolverStatus, ZeroConeT,
+};
+use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+
+/// The tolerances handed to clarabel (gap, absolute and relative, and feasibility).
+pub const CLARABEL_TOL: f64 = 1e-10;
+
+/// The relative accuracy of `s` this backend promises (and its tests check): an interior point
+/// stops near, not at, the optimal vertex.
+pub const CLARABEL_ACCURACY: f64 = 1e-7;
+
+/// `min 1^T lambda, W lambda = -w_ext, lambda >= 0` on clarabel, as `A x + z = b` with
+/// `A = [U_r^T D W; -I]`, `b = [rhs; 0]` and the cones `{0}^r x R_+^n`. The solver (its symbolic
+/// factorization included) is built once per grasp; each wrench only replaces `b` (presolve is
+/// off so that clarabel allows it).
+pub struct Clarabel {
+    grasp: Grasp,
+    reduced: Reduced,
+    solver: Option<DefaultSolver<f64>>,
+    b: Vec<f64>,
+}
+
+impl std::fmt::Debug for Clarabel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Clarabel")
+            .field("columns", &self.grasp.len())
+            .finish()
+    }
+}
+
+fn settings() -> DefaultSettings<f64> {
+    let built = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .tol_gap_abs(CLARABEL_TOL)
+        .tol_gap_rel(CLARABEL_TOL)
+        .tol_feas(CLARABEL_TOL)
+        .max_iter(200)
+        .build();
+    built.unwrap_or_default()
+}
+
+fn failed(detail: impl Into<String>) -> DistributeError {
+    DistributeError::Failed {
+        method: "l1lp-clarabel".to_string(),
+        detail: detail.into(),
+    }
+}
+
+impl Clarabel {
+    /// The method for `grasp`; builds the solver once.
+    pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
+        let reduced = Reduced::new(&grasp);
+        let (r, n) = (reduced.rows.len(), grasp.len());
+        // A in compressed columns: column j holds the reduced rows, then -1 in row r + j.
+        let mut colptr = Vec::with_capacity(n + 1);
+        let mut rowval = Vec::with_capacity(n * (r + 1));
+        let mut nzval = Vec::with_capacity(n * (r + 1));
+        colptr.push(0);
+        for j in 0..n {
+            for (i, row) in reduced.rows.iter().enumerate() {
+                rowval.push(i);
+                nzval.push(row[j]);
+            }
+            rowval.push(r + j);
+            nzval.push(-1.0);
+            colptr.push(rowval.len());
+        }
+        let a = CscMatrix::new(r + n, n, colptr, rowval, nzval);
+        let p = CscMatrix::<f64>::zeros((n, n));
+        let q = vec![1.0; n];
+        let b = vec![0.0; r + n];
+        let solver = if r > 0 {
+            let cones = [ZeroConeT(r), NonnegativeConeT(n)];
+            Some(
+                DefaultSolver::new(&p, &q, &a, &b, &cones, settings())
+                    .map_err(|e| failed(format!("{e:?}")))?,
+            )
+        } else {
+            None
+        };
+        Ok(Clarabel {
+            grasp,
+            reduced,
+            solver,
+            b,
+        })
+    }
+}
+
+impl Distributor for Clarabel {
+    fn name(&self) -> &str {
+        "l1lp-clarabel"
+    }
+
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        if w_ext.iter().any(|x| !x.is_finite()) {
+            return Err(DistributeError::NonFiniteWrench);
+        }
+        let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
+        let m = self.grasp.contacts().len();
+        let (Some(solver), true) = (self.solver.as_mut(), rhs.norm > 0.0) else {
+            return Ok(Distribution {
+                s: 0.0,
+                forces: vec![[0.0; 4]; m],
+                counters: Counters::default(),
+            });
+        };
+        self.b[..rhs.values.len()].copy_from_slice(&rhs.values);
+        solver
+            .update_b(&self.b)
+            .map_err(|e| failed(format!("{e:?}")))?;
+        solver.solve();
+        let sol = &solver.solution;
+        let counters = Counters {
+            iterations: u64::from(sol.iterations),
+            ..Counters::default()
+        };
+        match sol.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(DistributeError::Infeasible);
+            }
+            SolverStatus::MaxIterations | SolverStatus::MaxTime => {
+                return Err(DistributeError::NotConverged {
+                    method: "l1lp-clarabel".to_string(),
+                    detail: format!("{:?}", sol.status),
+                });
+            }
+            other => return Err(failed(format!("{other:?}"))),
+        }
+        let lambda: Vec<f64> = sol.x.iter().map(|l| l.max(0.0) * rhs.norm).collect();
+        if !self
+            .reduced
+            .believable(lambda.iter().sum::<f64>() / rhs.norm)
+        {
+            return Err(DistributeError::Infeasible);
+        }
+        let forces = self.grasp.forces_from_lambda(&lambda);
+        let s = forces.iter().map(|f| f[0]).sum();
+        Ok(Distribution {
+            s,
+            forces,
+            counters,
+        })
+    }
+}

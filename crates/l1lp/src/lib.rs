@@ -1,0 +1,52 @@
+//! `sfc-l1lp`: the baseline a researcher would write without the paper, the direct 1-norm LP
+//!
+//! ```text
+//! minimize 1^T lambda   subject to   W lambda = -w_ext,  lambda >= 0
+//! ```
+//!
+//! (the dual of LP (24), DIGEST.md) handed to a general LP solver, one [`Distributor`] per
+//! backend: [`MicroLp`] (pure-Rust simplex, the default), [`Clarabel`] (pure-Rust interior point)
+//! and, with the cargo feature `highs`, `Highs` (HiGHS's dual simplex, C++).
+//!
+//! Every backend is a fair, well-configured use of its solver: the per-grasp data (row scaling,
+//! the row space of `W`, the sparse model) is built once; per wrench only the right-hand side
+//! changes, in place where the solver allows it (clarabel's `update_b`, HiGHS's column bounds).
+//! Each backend's status is mapped to [`DistributeError`] here, at the crate edge; forces follow
+//! from `lambda` by eq. (11).
+//!
+//! [`Distributor`]: sfc_core::Distributor
+//! [`DistributeError`]: sfc_core::DistributeError
+
+mod clarabel_backend;
+#[cfg(feature = "highs")]
+mod highs_backend;
+mod microlp_backend;
+mod reduce;
+
+pub use clarabel_backend::{CLARABEL_ACCURACY, CLARABEL_TOL, Clarabel};
+#[cfg(feature = "highs")]
+pub use highs_backend::Highs;
+pub use microlp_backend::MicroLp;
+pub use reduce::MAX_AMPLIFICATION;
+
+use sfc_core::{DistributeError, Distributor, Grasp};
+
+/// The backends compiled into this build, by name.
+pub const BACKENDS: &[&str] = &[
+    "microlp",
+    "clarabel",
+    #[cfg(feature = "highs")]
+    "highs",
+];
+
+/// The l1lp method on the backend `name` (`microlp`, `clarabel`, `highs`); `None` if no such
+/// backend is compiled in.
+pub fn backend(name: &str, grasp: Grasp) -> Option<Result<Box<dyn Distributor>, DistributeError>> {
+    match name {
+        "microlp" => Some(Ok(Box::new(MicroLp::new(grasp)))),
+        "clarabel" => Some(Clarabel::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        #[cfg(feature = "highs")]
+        "highs" => Some(Highs::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        _ => None,
+    }
+}

@@ -1,0 +1,180 @@
+//! The 1-norm LP on microlp, a pure-Rust simplex.
+
+use crate::reduce::Reduced;
+use microlp::{ComparisonOp, OptimizationDirection, Problem};
+use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+
+/// Round-off entries of the reduced rows (below this fraction of the row's largest) are left out
+/// of the model: they only upset microlp's scaling.
+const DROP: f64 = 1e-13;
+
+/// `min 1^T lambda, W lambda = -w_ext, lambda >= 0` on microlp. The reduced rows and their sparse
+/// form are built once per grasp; each wrench builds only the microlp model (microlp cannot change
+/// a right-hand side in place). When microlp's simplex fails on a degenerate model, its dual LP
+/// (24) decides infeasibility and a second ordering of the columns is tried; both are counted as
+/// part of this backend's time.
+#[derive(Debug, Clone)]
+pub struct MicroLp {
+    grasp: Grasp,
+    reduced: Reduced,
+    /// Per reduced row: the `(column, coefficient)` pairs kept.
+    sparse_rows: Vec<Vec<(usize, f64)>>,
+}
+
+impl MicroLp {
+    /// The method for `grasp`.
+    pub fn new(grasp: Grasp) -> Self {
+        let reduced = Reduced::new(&grasp);
+        let sparse_rows = reduced
+            .rows
+            .iter()
+            .map(|row| {
+                let rmax = row.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, x)| x.abs() > DROP * rmax)
+                    .map(|(j, x)| (j, *x))
+                    .collect()
+            })
+            .collect();
+        MicroLp {
+            grasp,
+            reduced,
+            sparse_rows,
+        }
+    }
+}
+
+impl MicroLp {
+    /// The 1-norm LP with unit-norm right-hand side `rhs`, variables added in `order`:
+    /// `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
+    fn one_norm(&self, rhs: &[f64], order: &[usize]) -> Result<Option<Vec<f64>>, microlp::Error> {
+        let n = self.grasp.len();
+        let mut p = Problem::new(OptimizationDirection::Minimize);
+        let mut vars = vec![None; n];
+        for &j in order {
+            vars[j] = Some(p.add_var(1.0, (0.0, f64::INFINITY)));
+        }
+        for (row, b) in self.sparse_rows.iter().zip(rhs) {
+            let expr: Vec<_> = row
+                .iter()
+                .filter_map(|&(j, x)| vars[j].map(|v| (v, x)))
+                .collect();
+            p.add_constraint(expr.as_slice(), ComparisonOp::Eq, *b);
+        }
+        let outcome = p.solve()?;
+        Ok(outcome.solution().map(|sol| {
+            vars.iter()
+                .map(|v| v.map(|v| sol.var_value(v)).unwrap_or(0.0))
+                .collect()
+        }))
+    }
+
+    /// LP (24) in the reduced rows: maximize `rhs^T u` subject to `w_j^T u <= 1`; its optimum
+    /// (the least `s` for the unit right-hand side), or `None` if unbounded.
+    fn polar_form(&self, rhs: &[f64]) -> Result<Option<f64>, DistributeError> {
+        let mut p = Problem::new(OptimizationDirection::Maximize);
+        let u: Vec<_> = rhs
+            .iter()
+            .map(|b| p.add_var(*b, (f64::NEG_INFINITY, f64::INFINITY)))
+            .collect();
+        for j in 0..self.grasp.len() {
+            let col: Vec<_> = self
+                .reduced
+                .rows
+                .iter()
+                .zip(&u)
+                .map(|(row, v)| (*v, row[j]))
+                .collect();
+            let cmax = col.iter().fold(0.0_f64, |m, x| m.max(x.1.abs()));
+            let expr: Vec<_> = col
+                .into_iter()
+                .filter(|x| x.1.abs() > DROP * cmax)
+                .collect();
+            p.add_constraint(expr.as_slice(), ComparisonOp::Le, 1.0);
+        }
+        match p.solve() {
+            Ok(outcome) => Ok(Some(
+                outcome
+                    .solution()
+                    .map(|s| s.objective())
+                    .unwrap_or(f64::INFINITY),
+            )),
+            Err(microlp::Error::Unbounded) => Ok(None),
+            Err(e) => Err(failed(format!("LP (24): {e}"))),
+        }
+    }
+}
+
+fn failed(detail: impl Into<String>) -> DistributeError {
+    DistributeError::Failed {
+        method: "l1lp-microlp".to_string(),
+        detail: detail.into(),
+    }
+}
+
+impl Distributor for MicroLp {
+    fn name(&self) -> &str {
+        "l1lp-microlp"
+    }
+
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        if w_ext.iter().any(|x| !x.is_finite()) {
+            return Err(DistributeError::NonFiniteWrench);
+        }
+        let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
+        let n = self.grasp.len();
+        if rhs.norm == 0.0 {
+            return Ok(Distribution {
+                s: 0.0,
+                forces: vec![[0.0; 4]; self.grasp.contacts().len()],
+                counters: Counters::default(),
+            });
+        }
+        // microlp's simplex fails on some degenerate models. Then the columns in reverse order
+        // (which pivot differently), then its dual, LP (24) in six free variables, which decides
+        // infeasibility (unbounded) when the 1-norm LP cannot.
+        let forward: Vec<usize> = (0..n).collect();
+        let reverse: Vec<usize> = (0..n).rev().collect();
+        let mut errors = Vec::new();
+        let mut lambda = None;
+        for order in [&forward, &reverse] {
+            match self.one_norm(&rhs.values, order) {
+                Ok(l) => {
+                    lambda = Some(l);
+                    break;
+                }
+                Err(microlp::Error::Infeasible) => return Err(DistributeError::Infeasible),
+                Err(e) => errors.push(e.to_string()),
+            }
+        }
+        let Some(lambda) = lambda else {
+            return match self.polar_form(&rhs.values) {
+                Ok(Some(s_unit)) if self.reduced.believable(s_unit) => Err(failed(format!(
+                    "feasible, but no lambda: {}",
+                    errors.join("; ")
+                ))),
+                Ok(_) => Err(DistributeError::Infeasible),
+                Err(e) => Err(failed(format!("{}; {e}", errors.join("; ")))),
+            };
+        };
+        let Some(lambda) = lambda else {
+            return Err(DistributeError::NotConverged {
+                method: "l1lp-microlp".to_string(),
+                detail: "interrupted".to_string(),
+            });
+        };
+        let s_unit: f64 = lambda.iter().sum();
+        if !self.reduced.believable(s_unit) {
+            return Err(DistributeError::Infeasible);
+        }
+        let lambda: Vec<f64> = lambda.iter().map(|l| l.max(0.0) * rhs.norm).collect();
+        let forces = self.grasp.forces_from_lambda(&lambda);
+        let s = forces.iter().map(|f| f[0]).sum();
+        Ok(Distribution {
+            s,
+            forces,
+            counters: Counters::default(),
+        })
+    }
+}

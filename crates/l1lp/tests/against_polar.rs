@@ -1,0 +1,107 @@
+//! Every l1lp backend against the polar method on the agreement suite (the scenario set of the
+//! polar method's own tests): the same least `s`, the same verdict on balanceability, and every
+//! answer verified.
+
+use sfc_core::{DistributeError, Distributor, Grasp, Linearization, Tolerance, verify};
+use sfc_l1lp::{BACKENDS, CLARABEL_ACCURACY, backend};
+use sfc_polar::Polar;
+use sfc_scenarios::suite::{self, Case};
+
+/// The relative agreement promised by each backend: the simplex backends to 1e-7, clarabel's
+/// interior point to its stated accuracy.
+fn tolerance(name: &str) -> f64 {
+    if name == "clarabel" {
+        CLARABEL_ACCURACY
+    } else {
+        1e-7
+    }
+}
+
+fn check_case(case: &Case, counts: &mut [(usize, usize)]) {
+    let g = Grasp::new(
+        case.contacts.clone(),
+        Linearization::new(case.j, case.k).expect("valid"),
+    )
+    .expect("valid grasp");
+    let mut polar = Polar::new(g.clone());
+    let reference: Vec<_> = case.wrenches.iter().map(|w| polar.distribute(w)).collect();
+    for (b, name) in BACKENDS.iter().enumerate() {
+        let mut method = backend(name, g.clone())
+            .expect("compiled in")
+            .unwrap_or_else(|e| panic!("{}: {name}: {e}", case.label));
+        let tol = tolerance(name);
+        for (i, (w, r)) in case.wrenches.iter().zip(&reference).enumerate() {
+            let got = method.distribute(w);
+            match (r, &got) {
+                (Ok(r), Ok(d)) => {
+                    let scale = r.s.max(d.s).max(1e-300);
+                    assert!(
+                        (d.s - r.s).abs() <= tol * scale,
+                        "{} #{i}: {name} s = {} polar {} (rel {:e})",
+                        case.label,
+                        d.s,
+                        r.s,
+                        (d.s - r.s).abs() / scale
+                    );
+                    if let Err(e) = verify(g.contacts(), w, d, Tolerance::uniform(tol)) {
+                        panic!("{} #{i}: {name}: {e}", case.label);
+                    }
+                    counts[b].0 += 1;
+                }
+                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {
+                    counts[b].1 += 1
+                }
+                _ => panic!("{} #{i}: polar {r:?}, {name} {got:?}", case.label),
+            }
+        }
+    }
+}
+
+fn run(cases: &[Case]) -> Vec<(usize, usize)> {
+    let mut counts = vec![(0, 0); BACKENDS.len()];
+    for case in cases {
+        check_case(case, &mut counts);
+    }
+    counts
+}
+
+#[test]
+fn flask_trajectories() {
+    let counts = run(&suite::flask_cases());
+    assert!(counts.iter().all(|&c| c == (8 * 301, 0)), "{counts:?}");
+}
+
+#[test]
+fn random_grasps() {
+    let counts = run(&suite::random_cases(1050));
+    assert!(
+        counts.iter().all(|&(ok, inf)| ok > 1000 && inf > 200),
+        "{counts:?}"
+    );
+}
+
+#[test]
+fn symmetric_rings() {
+    let counts = run(&suite::ring_cases());
+    assert!(
+        counts.iter().all(|&(ok, inf)| ok > 100 && inf > 100),
+        "{counts:?}"
+    );
+}
+
+#[test]
+fn large_grasps() {
+    let counts = run(&suite::large_cases());
+    assert!(counts.iter().all(|&(ok, _)| ok > 50), "{counts:?}");
+}
+
+#[test]
+fn an_unknown_backend_is_none() {
+    let case = &suite::ring_cases()[0];
+    let g = Grasp::new(
+        case.contacts.clone(),
+        Linearization::new(4, 1).expect("valid"),
+    )
+    .expect("valid");
+    assert!(backend("cplex", g).is_none());
+}
