@@ -13,12 +13,12 @@ fn sfc(args: &[&str], stdin: Option<&str>) -> Output {
         .spawn()
         .expect("sfc runs");
     if let Some(text) = stdin {
-        child
+        // sfc may exit (on a bad flag) before it reads: a broken pipe here is not a failure.
+        let _ = child
             .stdin
             .take()
             .expect("stdin")
-            .write_all(text.as_bytes())
-            .expect("write");
+            .write_all(text.as_bytes());
     } else {
         drop(child.stdin.take());
     }
@@ -236,7 +236,7 @@ fn a_backend_that_is_not_compiled_in_is_a_clear_error() {
         ),
         "--backend",
     );
-    if !cfg!(feature = "highs") {
+    if !sfc_l1lp::BACKENDS.contains(&"highs") {
         refused(
             &sfc(
                 &["solve", "-", "--method", "l1lp", "--backend", "highs"],

@@ -10,6 +10,7 @@ mod distribution;
 mod error;
 mod grasp;
 mod linearization;
+mod rowspace;
 mod verify;
 
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
@@ -17,4 +18,5 @@ pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wre
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};
 pub use linearization::{Linearization, MAX_EDGES_PER_CONTACT};
+pub use rowspace::{MAX_AMPLIFICATION, ReducedRhs, RowSpace};
 pub use verify::{Report, Tolerance, VerifyError, verify};

@@ -27,7 +27,7 @@ pub use clarabel_backend::{CLARABEL_ACCURACY, CLARABEL_TOL, Clarabel};
 #[cfg(feature = "highs")]
 pub use highs_backend::Highs;
 pub use microlp_backend::MicroLp;
-pub use reduce::MAX_AMPLIFICATION;
+pub use sfc_core::MAX_AMPLIFICATION;
 
 use sfc_core::{DistributeError, Distributor, Grasp};
 

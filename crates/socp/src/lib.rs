@@ -22,31 +22,21 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
     SecondOrderConeT, SolverStatus, SupportedConeT, ZeroConeT,
 };
-use nalgebra::{SymmetricEigen, Vector6};
 use sfc_core::{
-    Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, Model, Wrench,
+    Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, Model, RowSpace,
+    Wrench,
 };
 
 /// The gap and feasibility tolerances handed to clarabel. The relative accuracy of `s` that this
 /// method promises, and that its tests check, is `100 * SOCP_TOL`.
 pub const SOCP_TOL: f64 = 1e-10;
 
-/// Singular values of the equality rows below this fraction of the largest are rank deficiency.
-const RANK_TOL: f64 = 1e-10;
-/// A wrench with a component outside the row space above this fraction cannot be balanced.
-const RANGE_TOL: f64 = 1e-9;
-/// An answer needing `s` above this many times the wrench (per unit of the largest contact
-/// matrix column) exists only through round-off; it is infeasible, as in the other methods.
-const MAX_AMPLIFICATION: f64 = 1e8;
-
 /// The exact SOCP of one grasp, as a [`Distributor`].
 pub struct Socp {
     contacts: Vec<Contact>,
     /// Offset of contact `i`'s force in `x`; its dimension is the model's.
     offsets: Vec<usize>,
-    scale: [f64; 6],
-    basis: Vec<[f64; 6]>,
-    colmax: f64,
+    space: RowSpace,
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
 }
@@ -110,8 +100,6 @@ impl Triplets {
 impl Socp {
     /// The SOCP for a grasp of `contacts`; builds the solver once.
     pub fn new(contacts: Vec<Contact>) -> Result<Self, DistributeError> {
-        let inv = 1.0 / sfc_core::characteristic_length(&contacts);
-        let scale = [1.0, 1.0, 1.0, inv, inv, inv];
         // Variables: each contact's force, then the soft-linear auxiliaries (a, b).
         let mut offsets = Vec::with_capacity(contacts.len());
         let mut nvar = 0;
@@ -128,31 +116,22 @@ impl Socp {
                 aux.push(None);
             }
         }
-        // The equality rows D [G_1 ... G_m], rotated onto their row space.
+        // The equality rows D [G_1 ... G_m], rotated onto their row space if rank-deficient.
         let mut gcols: Vec<(usize, [f64; 6])> = Vec::new();
-        let mut gram = nalgebra::Matrix6::<f64>::zeros();
-        let mut colmax = 0.0_f64;
         for (c, &off) in contacts.iter().zip(&offsets) {
             let g = c.grasp_matrix();
             for k in 0..c.model().dim() {
-                let col: [f64; 6] = std::array::from_fn(|r| g[(r, k)] * scale[r]);
-                let v = Vector6::from(col);
-                gram += v * v.transpose();
-                colmax = colmax.max(v.norm());
-                gcols.push((off + k, col));
+                gcols.push((off + k, std::array::from_fn(|r| g[(r, k)])));
             }
         }
-        let eig = SymmetricEigen::new(gram);
-        let lmax = eig.eigenvalues.max().max(0.0);
-        let basis: Vec<[f64; 6]> = (0..6)
-            .filter(|&i| eig.eigenvalues[i] > RANK_TOL * RANK_TOL * lmax)
-            .map(|i| std::array::from_fn(|r| eig.eigenvectors[(r, i)]))
-            .collect();
-        let r = basis.len();
+        let space = RowSpace::new(
+            gcols.iter().map(|(_, col)| col),
+            sfc_core::characteristic_length(&contacts),
+        );
+        let r = space.rank();
         let mut a = Triplets::default();
-        for (i, bvec) in basis.iter().enumerate() {
-            for (var, col) in &gcols {
-                let v: f64 = (0..6).map(|k| bvec[k] * col[k]).sum();
+        for (var, col) in &gcols {
+            for (i, v) in space.reduce(col).into_iter().enumerate() {
                 a.push(i, *var, v);
             }
         }
@@ -232,9 +211,7 @@ impl Socp {
         Ok(Socp {
             contacts,
             offsets,
-            scale,
-            basis,
-            colmax,
+            space,
             solver,
             b,
         })
@@ -256,8 +233,8 @@ impl Distributor for Socp {
             return Err(DistributeError::NonFiniteWrench);
         }
         let m = self.contacts.len();
-        let c: [f64; 6] = std::array::from_fn(|r| -w_ext[r] * self.scale[r]);
-        let cn = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let rhs = self.space.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
+        let cn = rhs.norm;
         if cn == 0.0 {
             return Ok(Distribution {
                 s: 0.0,
@@ -265,22 +242,7 @@ impl Distributor for Socp {
                 counters: Counters::default(),
             });
         }
-        let rhs: Vec<f64> = self
-            .basis
-            .iter()
-            .map(|bv| (0..6).map(|k| bv[k] * c[k]).sum::<f64>() / cn)
-            .collect();
-        // The component outside the row space, as a residual (not 1 - |rhs|^2, which cancels).
-        let outside = (0..6)
-            .map(|r| {
-                let back: f64 = self.basis.iter().zip(&rhs).map(|(b, v)| b[r] * v).sum();
-                (c[r] / cn - back).powi(2)
-            })
-            .sum::<f64>()
-            .sqrt();
-        if outside > RANGE_TOL {
-            return Err(DistributeError::Infeasible);
-        }
+        let rhs = rhs.values;
         let Some(solver) = self.solver.as_mut() else {
             return Err(DistributeError::Infeasible);
         };
@@ -322,7 +284,7 @@ impl Distributor for Socp {
             })
             .collect();
         let s: f64 = forces.iter().map(|f| f[0]).sum();
-        if !(s.is_finite() && s / cn * self.colmax <= MAX_AMPLIFICATION) {
+        if !self.space.believable(s / cn) {
             return Err(DistributeError::Infeasible);
         }
         Ok(Distribution {
