@@ -2,7 +2,7 @@
 //! one `cargo bench` gives the ratios.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use sfc_benches::{SCALING, check_all, paper_flask, scaling_case};
+use sfc_benches::{SCALING, check_all, paper_flask, scaling_case, solve_all};
 use sfc_core::{Distributor, Tolerance};
 use sfc_l1lp::{BACKENDS, backend};
 use std::hint::black_box;
@@ -25,13 +25,7 @@ fn flask(c: &mut Criterion) {
         assert!((s0 - 15.693).abs() < 5e-4, "{name}: s(0) = {s0}");
         check_all(m.as_mut(), &g, &wrenches, Tolerance::uniform(1e-7));
         group.bench_function(format!("l1lp-{name}"), |b| {
-            b.iter(|| {
-                let mut total = 0.0;
-                for w in &wrenches {
-                    total += m.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-                }
-                black_box(total)
-            })
+            b.iter(|| black_box(solve_all(m.as_mut(), &wrenches)))
         });
     }
     group.finish();
@@ -55,15 +49,7 @@ fn scaling(c: &mut Criterion) {
             group.bench_with_input(
                 BenchmarkId::new(format!("l1lp-{name}"), case.label()),
                 &wrenches,
-                |b, ws| {
-                    b.iter(|| {
-                        let mut total = 0.0;
-                        for w in ws.iter() {
-                            total += m.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-                        }
-                        black_box(total)
-                    })
-                },
+                |b, ws| b.iter(|| black_box(solve_all(m.as_mut(), ws))),
             );
         }
     }

@@ -1,7 +1,7 @@
 //! The polar method: the flask trajectory cold and warm, and the scaling family.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use sfc_benches::{SCALING, check_all, paper_flask, scaling_case};
+use sfc_benches::{SCALING, check_all, paper_flask, scaling_case, solve_all};
 use sfc_core::{Distributor, Tolerance};
 use sfc_polar::Polar;
 use std::hint::black_box;
@@ -25,15 +25,7 @@ fn flask(c: &mut Criterion) {
         if !starts {
             p = p.without_starts();
         }
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                let mut total = 0.0;
-                for w in &wrenches {
-                    total += p.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-                }
-                black_box(total)
-            })
-        });
+        group.bench_function(name, |b| b.iter(|| black_box(solve_all(&mut p, &wrenches))));
     }
     group.finish();
 }
@@ -50,15 +42,7 @@ fn scaling(c: &mut Criterion) {
         group.bench_with_input(
             BenchmarkId::new("polar-cold", case.label()),
             &wrenches,
-            |b, ws| {
-                b.iter(|| {
-                    let mut total = 0.0;
-                    for w in ws {
-                        total += p.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-                    }
-                    black_box(total)
-                })
-            },
+            |b, ws| b.iter(|| black_box(solve_all(&mut p, ws))),
         );
     }
     group.finish();

@@ -2,7 +2,7 @@
 //! family's grasps; the SOCP has no `J` or `K`, so its cost depends on `m` only).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use sfc_benches::{SCALING, check_all, paper_flask, scaling_case};
+use sfc_benches::{SCALING, check_all, paper_flask, scaling_case, solve_all};
 use sfc_core::{Distributor, Tolerance};
 use sfc_socp::Socp;
 use std::hint::black_box;
@@ -18,13 +18,7 @@ fn flask(c: &mut Criterion) {
     group.throughput(Throughput::Elements(wrenches.len() as u64));
     group.sample_size(10);
     group.bench_function("socp", |b| {
-        b.iter(|| {
-            let mut total = 0.0;
-            for w in &wrenches {
-                total += m.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-            }
-            black_box(total)
-        })
+        b.iter(|| black_box(solve_all(&mut m, &wrenches)))
     });
     group.finish();
 }
@@ -40,15 +34,7 @@ fn scaling(c: &mut Criterion) {
         group.bench_with_input(
             BenchmarkId::new("socp", case.label()),
             &wrenches,
-            |b, ws| {
-                b.iter(|| {
-                    let mut total = 0.0;
-                    for w in ws {
-                        total += m.distribute(black_box(w)).map(|d| d.s).unwrap_or(f64::NAN);
-                    }
-                    black_box(total)
-                })
-            },
+            |b, ws| b.iter(|| black_box(solve_all(&mut m, ws))),
         );
     }
     group.finish();

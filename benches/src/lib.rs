@@ -106,3 +106,16 @@ pub fn check_all(
     }
     total
 }
+
+/// The timed body of every bench: solve each wrench once, return the sum of `s` (NaN on any
+/// error, so that a failing engine cannot look fast).
+pub fn solve_all(method: &mut dyn Distributor, wrenches: &[Wrench]) -> f64 {
+    let mut total = 0.0;
+    for w in wrenches {
+        total += method
+            .distribute(std::hint::black_box(w))
+            .map(|d| d.s)
+            .unwrap_or(f64::NAN);
+    }
+    total
+}

@@ -7,7 +7,8 @@ use proptest::test_runner::{Config, RngSeed};
 use sfc_core::{Distributor, Grasp, Linearization, Tolerance, Wrench, verify};
 use sfc_l1lp::MicroLp;
 use sfc_polar::Polar;
-use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
+use sfc_scenarios::generate::{self, GraspSpec, ModelKind};
+use sfc_scenarios::suite::SHAPES;
 
 fn config() -> Config {
     Config {
@@ -24,16 +25,7 @@ fn grasp(seed: u64, m: usize, kind: usize, j: usize, k: usize, shape: usize) -> 
     } else {
         vec![ModelKind::ALL[kind]]
     };
-    let shape = [
-        Shape::Sphere { radius: 40.0 },
-        Shape::Cylinder {
-            radius: 25.0,
-            half_height: 60.0,
-        },
-        Shape::Box {
-            half: [20.0, 35.0, 50.0],
-        },
-    ][shape];
+    let shape = SHAPES[shape];
     let spec = GraspSpec {
         models,
         ..GraspSpec::new(shape, m, ModelKind::Point)

@@ -21,7 +21,8 @@ pub struct Case {
     pub wrenches: Vec<Wrench>,
 }
 
-const SHAPES: [Shape; 3] = [
+/// The three shapes of the random families: a sphere, a cylinder and a box of similar size (mm).
+pub const SHAPES: [Shape; 3] = [
     Shape::Sphere { radius: 40.0 },
     Shape::Cylinder {
         radius: 25.0,

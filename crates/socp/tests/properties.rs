@@ -5,7 +5,8 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use sfc_core::{DistributeError, Distributor, Grasp, Linearization, Tolerance, Wrench, verify};
 use sfc_polar::Polar;
-use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
+use sfc_scenarios::generate::{self, GraspSpec, ModelKind};
+use sfc_scenarios::suite::SHAPES;
 use sfc_socp::{SOCP_TOL, Socp};
 
 fn config() -> Config {
@@ -30,7 +31,7 @@ proptest! {
         w in prop::array::uniform6(-2.0f64..2.0),
     ) {
         let models = if kind == 4 { ModelKind::ALL.to_vec() } else { vec![ModelKind::ALL[kind]] };
-        let spec = GraspSpec { models, ..GraspSpec::new(Shape::Sphere { radius: 40.0 }, m, ModelKind::Point) };
+        let spec = GraspSpec { models, ..GraspSpec::new(SHAPES[(seed % 3) as usize], m, ModelKind::Point) };
         let contacts = spec.sample(&mut generate::rng(seed)).expect("valid spec");
         let w = Wrench::from([w[0], w[1], w[2], 40.0 * w[3], 40.0 * w[4], 40.0 * w[5]]);
         let g = Grasp::new(contacts.clone(), Linearization::new(j, k).expect("valid")).expect("valid");
