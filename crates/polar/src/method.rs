@@ -27,6 +27,8 @@ pub struct Polar {
     step4: Step4,
     warm: bool,
     name: String,
+    /// Step 4's coefficients `(column, lambda)` of the last solve.
+    lambda: Vec<(usize, f64)>,
 }
 
 impl Polar {
@@ -58,6 +60,7 @@ impl Polar {
             step4: Step4::Corrected,
             warm: true,
             name: "polar".to_string(),
+            lambda: Vec::with_capacity(6),
         })
     }
 
@@ -96,16 +99,23 @@ impl Polar {
 
     /// Step 4 on the face found by Step 3: `(column, lambda)` pairs and whether eq. (20) gave a
     /// negative coefficient.
-    fn step4_lambda(&mut self, c: &V6) -> (Vec<(usize, f64)>, bool) {
+    /// The coefficients are written to `self.lambda` (reused, so a solve does not allocate for
+    /// them).
+    fn step4_lambda(&mut self, c: &V6) -> bool {
         let k = self.lp.active_len();
-        let active: Vec<(usize, f64)> = self.lp.active().collect();
-        let face = self.lp.face();
+        let mut active = [(0usize, 0.0f64); 6];
+        for (slot, a) in active.iter_mut().zip(self.lp.active()) {
+            *slot = a;
+        }
+        let active = &active[..k];
+        self.lambda.clear();
         // Every active column is on H; if nothing else is, W_1 = W_A has independent columns and
         // eq. (20) is the unique solution, which the LP's multipliers already are.
-        if face.len() == k {
-            return (active, false);
+        if self.lp.face().len() == k {
+            self.lambda.extend_from_slice(active);
+            return false;
         }
-        let face = face.to_vec();
+        let face = self.lp.face().to_vec();
         // Eq. (20) in the scaled rows (the solution set of W_1 lambda = c, hence its least-norm
         // point, does not change under row scaling): lambda_1 = W_1^T (W_1 W_1^T)^+ c.
         let mut gram = Matrix6::<f64>::zeros();
@@ -126,13 +136,13 @@ impl Polar {
         let total: f64 = pinv.iter().map(|(_, l)| l.abs()).sum();
         let negative = pinv.iter().any(|(_, l)| *l < -1e-9 * total);
         match (negative, self.step4) {
-            (false, _) => (
-                pinv.into_iter().map(|(j, l)| (j, l.max(0.0))).collect(),
-                false,
-            ),
-            (true, Step4::Paper) => (pinv, true),
-            (true, Step4::Corrected) => (active, true),
+            (false, _) => self
+                .lambda
+                .extend(pinv.into_iter().map(|(j, l)| (j, l.max(0.0)))),
+            (true, Step4::Paper) => self.lambda.extend(pinv),
+            (true, Step4::Corrected) => self.lambda.extend_from_slice(active),
         }
+        negative
     }
 }
 
@@ -166,9 +176,9 @@ impl Distributor for Polar {
         let pivots = self.lp.pivots();
         // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative).
         let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
-        let (lambda, corrected) = self.step4_lambda(&scaled);
+        let corrected = self.step4_lambda(&scaled);
         // Step 5: forces by eq. (11); s by eq. (17).
-        let forces = self.grasp.forces_from_sparse(lambda.iter().copied());
+        let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());
         let s = forces.iter().map(|f| f[0]).sum();
         Ok(Distribution {
             s,
