@@ -542,19 +542,7 @@ impl PolarLp {
             }
             // c lies in span(W_A): price the multipliers.
             let lambda = self.multipliers(&y);
-            let total: f64 = lambda[..self.k].iter().map(|l| l.abs()).sum();
-            let tol = self.settings.multiplier_tol * total;
-            let mut leave: Option<usize> = None;
-            for i in 0..self.k {
-                if lambda[i] < -tol {
-                    leave = match leave {
-                        None => Some(i),
-                        Some(b) if bland && self.active[i] < self.active[b] => Some(i),
-                        Some(b) if !bland && lambda[i] < lambda[b] => Some(i),
-                        keep => keep,
-                    };
-                }
-            }
+            let leave = self.leaving(&lambda[..self.k], bland);
             match leave {
                 None => {
                     for i in 0..self.k {
@@ -831,6 +819,25 @@ impl PolarLp {
         self.binv[p] = pivot_row;
     }
 
+    /// The active constraint to drop: among the multipliers below `-multiplier_tol * sum |lambda|`,
+    /// the most negative (Bland: the lowest column index); `None` if all are nonnegative.
+    fn leaving(&self, lambda: &[f64], bland: bool) -> Option<usize> {
+        let total: f64 = lambda.iter().map(|l| l.abs()).sum();
+        let tol = self.settings.multiplier_tol * total;
+        let mut leave: Option<usize> = None;
+        for (i, &l) in lambda.iter().enumerate() {
+            if l < -tol {
+                leave = match leave {
+                    None => Some(i),
+                    Some(b) if bland && self.active[i] < self.active[b] => Some(i),
+                    Some(b) if !bland && l < lambda[b] => Some(i),
+                    keep => keep,
+                };
+            }
+        }
+        leave
+    }
+
     /// `y = Q^T c` and `d = c - Q y`, projected twice for accuracy.
     fn project(&self, c: &V6) -> (V6, V6) {
         let mut y = [0.0; 6];
@@ -865,19 +872,7 @@ impl PolarLp {
     /// `w_p^T d = -1`), enter the blocking column and update `B^-1` in product form.
     fn vertex_step(&mut self, c: &V6, bland: bool) -> Result<VertexStep, LpError> {
         let lambda: V6 = std::array::from_fn(|i| dot(&self.binv[i], c));
-        let total: f64 = lambda.iter().map(|l| l.abs()).sum();
-        let tol = self.settings.multiplier_tol * total;
-        let mut leave: Option<usize> = None;
-        for i in 0..6 {
-            if lambda[i] < -tol {
-                leave = match leave {
-                    None => Some(i),
-                    Some(b) if bland && self.active[i] < self.active[b] => Some(i),
-                    Some(b) if !bland && lambda[i] < lambda[b] => Some(i),
-                    keep => keep,
-                };
-            }
-        }
+        let leave = self.leaving(&lambda, bland);
         let Some(p) = leave else {
             for (l, x) in self.lambda.iter_mut().zip(&lambda) {
                 *l = x.max(0.0);
