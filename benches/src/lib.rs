@@ -1,6 +1,8 @@
 //! The shared inputs of the criterion benches: the flask trajectory and the scaling family, each
 //! with its expected answers checked before anything is timed (a fast wrong engine fails).
 
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, BenchmarkId, Throughput};
 use sfc_core::{Distributor, Grasp, Linearization, Model, Tolerance, Wrench, verify};
 use sfc_scenarios::flask;
 use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
@@ -118,4 +120,21 @@ pub fn solve_all(method: &mut dyn Distributor, wrenches: &[Wrench]) -> f64 {
             .unwrap_or(f64::NAN);
     }
     total
+}
+
+/// One benchmark of every bench file: checks every answer with [`check_all`] first (a fast wrong
+/// engine fails), then times [`solve_all`] over `wrenches`, reported per wrench.
+pub fn bench_checked(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    id: BenchmarkId,
+    method: &mut dyn Distributor,
+    grasp: &Grasp,
+    wrenches: &[Wrench],
+    tol: Tolerance,
+) {
+    check_all(method, grasp, wrenches, tol);
+    group.throughput(Throughput::Elements(wrenches.len() as u64));
+    group.bench_function(id, |b| {
+        b.iter(|| std::hint::black_box(solve_all(method, wrenches)))
+    });
 }

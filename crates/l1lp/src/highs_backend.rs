@@ -12,7 +12,6 @@ pub struct Highs {
     grasp: Grasp,
     reduced: Reduced,
     model: Option<Model>,
-    lambda_cols: usize,
     y: Vec<Col>,
 }
 
@@ -37,7 +36,6 @@ impl Highs {
         let reduced = Reduced::new(&grasp);
         let (model, y) = Self::build(&reduced, grasp.len())?;
         Ok(Highs {
-            lambda_cols: grasp.len(),
             grasp,
             reduced,
             model: Some(model),
@@ -98,7 +96,7 @@ impl Distributor for Highs {
         }
         let model = match self.model.take() {
             Some(m) => m,
-            None => Self::build(&self.reduced, self.lambda_cols)?.0,
+            None => Self::build(&self.reduced, self.grasp.len())?.0,
         };
         let mut solved = self.solve_with(model, &rhs.values)?;
         let mut status = solved.status();
@@ -114,7 +112,7 @@ impl Distributor for Highs {
             ) {
                 break;
             }
-            let mut fresh = Self::build(&self.reduced, self.lambda_cols)?.0;
+            let mut fresh = Self::build(&self.reduced, self.grasp.len())?.0;
             match attempt {
                 1 => fresh.set_option("presolve", "off"),
                 2 => fresh.set_option("solver", "ipm"),
@@ -130,7 +128,7 @@ impl Distributor for Highs {
         let result = match status {
             HighsModelStatus::Optimal => {
                 let sol = solved.get_solution();
-                let lambda: Vec<f64> = sol.columns()[..self.lambda_cols]
+                let lambda: Vec<f64> = sol.columns()[..self.grasp.len()]
                     .iter()
                     .map(|l| l.max(0.0) * rhs.norm)
                     .collect();
