@@ -5,7 +5,6 @@ use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, BenchmarkId, Throughput};
 use sfc_core::{Distributor, Grasp, Linearization, Model, Tolerance, Wrench, verify};
 use sfc_scenarios::flask;
-use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
 
 /// The flask grasp with `(J, K)` and its 301-point trajectory.
 pub fn flask_case(model: Model, j: usize, k: usize) -> (Grasp, Vec<Wrench>) {
@@ -20,72 +19,13 @@ pub fn paper_flask() -> (Grasp, Vec<Wrench>) {
     flask_case(Model::soft_linear(0.2, 0.4).expect("valid"), 10, 1)
 }
 
-/// One member of the scaling family.
-#[derive(Debug, Clone, Copy)]
-pub struct ScalingCase {
-    /// Contacts.
-    pub m: usize,
-    /// Points per ring.
-    pub j: usize,
-    /// Rings (soft-elliptic contacts).
-    pub k: usize,
-}
+pub use sfc_scenarios::scaling::{BENCH as SCALING, ScalingCase};
 
-impl ScalingCase {
-    /// Edges per contact, `l = 2JK - J + 2`.
-    pub fn l(&self) -> usize {
-        2 * self.j * self.k - self.j + 2
-    }
-    /// `ml`.
-    pub fn ml(&self) -> usize {
-        self.m * self.l()
-    }
-    /// A label `m=.. l=.. ml=..`.
-    pub fn label(&self) -> String {
-        format!("m{}-l{}-ml{}", self.m, self.l(), self.ml())
-    }
-}
-
-/// The scaling family: soft-elliptic contacts on a sphere, `ml` from 36 to about 10^5, varying `m`
-/// at fixed `l` and `l` at fixed `m`.
-pub const SCALING: [ScalingCase; 9] = [
-    ScalingCase { m: 3, j: 10, k: 1 },
-    ScalingCase { m: 8, j: 10, k: 1 },
-    ScalingCase { m: 32, j: 10, k: 1 },
-    ScalingCase { m: 8, j: 16, k: 4 },
-    ScalingCase { m: 8, j: 32, k: 8 },
-    ScalingCase { m: 8, j: 64, k: 16 },
-    ScalingCase { m: 64, j: 16, k: 4 },
-    ScalingCase {
-        m: 50,
-        j: 105,
-        k: 10,
-    },
-    ScalingCase {
-        m: 64,
-        j: 64,
-        k: 12,
-    },
-];
-
-/// The grasp and 16 random wrenches of a scaling case (seeded; soft-elliptic on a sphere of
-/// radius 40 mm, `mu` in 0.3..1, `mu_s` in 1..5 mm). Panics if the grasp is not force-closure
-/// for these wrenches or an answer fails `verify`.
+/// The grasp and 16 random wrenches of a scaling case ([`sfc_scenarios::scaling::random_wrenches`]).
 pub fn scaling_case(case: ScalingCase) -> (Grasp, Vec<Wrench>) {
-    let spec = GraspSpec {
-        mu: (0.3, 1.0),
-        mu_s: (1.0, 5.0),
-        ..GraspSpec::new(
-            Shape::Sphere { radius: 40.0 },
-            case.m,
-            ModelKind::SoftElliptic,
-        )
-    };
-    let mut rng = generate::rng(case.ml() as u64);
-    let contacts = spec.sample(&mut rng).expect("valid spec");
-    let g = Grasp::new(contacts, Linearization::new(case.j, case.k).expect("valid"))
-        .expect("valid grasp");
-    let wrenches = generate::wrenches(&mut rng, 16, 1.0, 20.0);
+    let (contacts, wrenches) =
+        sfc_scenarios::scaling::random_wrenches(case, 16).expect("valid scaling case");
+    let g = Grasp::new(contacts, case.linearization().expect("valid")).expect("valid grasp");
     (g, wrenches)
 }
 

@@ -1,5 +1,155 @@
 //! `cargo xtask`: workspace tasks.
-fn main() {
-    eprintln!("xtask: no tasks yet");
-    std::process::exit(2);
+//!
+//! - `reproduce [--quick] [--out DIR]`: runs the study (`sfc-study`), writes every CSV, chart and
+//!   `README.md` of reports/ (`sfc-report`), with a progress bar.
+//! - `check-reports DIR`: checks that every file `reproduce` writes is there and parses (CI).
+
+mod check;
+mod findings;
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "cargo xtask", about = "Workspace tasks of sfc")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Regenerates reports/: the (J, K) sweep, the scaling study, the flask forces, the charts and
+    /// reports/README.md.
+    Reproduce {
+        /// A small grid for CI (well under a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Where to write (default: reports/ at the workspace root).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Checks that every file of a reports folder is there and parses.
+    CheckReports {
+        /// The folder.
+        dir: PathBuf,
+    },
+}
+
+/// indicatif behind the study's progress trait.
+struct Bar {
+    bar: ProgressBar,
+    started: Instant,
+}
+
+impl sfc_study::Progress for Bar {
+    fn stage(&self, name: &str, total: u64) {
+        self.bar.println(format!(
+            "[{:>6.1} s] {name}: {total} steps",
+            self.started.elapsed().as_secs_f64()
+        ));
+        self.bar.set_length(total);
+        self.bar.set_position(0);
+        self.bar.set_message(name.to_string());
+    }
+    fn tick(&self) {
+        self.bar.inc(1);
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    // xtask/ is one level below the root.
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.task {
+        Task::Reproduce { quick, out } => {
+            let default = out.is_none();
+            let dir = out.unwrap_or_else(|| workspace_root().join("reports"));
+            match reproduce(quick, &dir, default) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("xtask reproduce: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Task::CheckReports { dir } => match check::check(&dir) {
+            Ok(summary) => {
+                println!("{summary}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask check-reports: {e}");
+                ExitCode::FAILURE
+            }
+        },
+    }
+}
+
+/// The markers around README.md's headline table, which `reproduce` rewrites when it writes
+/// the committed reports/.
+const HEADLINE: (&str, &str) = ("<!-- headline:start -->", "<!-- headline:end -->");
+
+fn update_headline(table: &str) -> Result<PathBuf, String> {
+    let path = workspace_root().join("README.md");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (Some(a), Some(b)) = (text.find(HEADLINE.0), text.find(HEADLINE.1)) else {
+        return Err(format!("{}: no headline markers", path.display()));
+    };
+    if b < a {
+        return Err(format!("{}: headline markers out of order", path.display()));
+    }
+    let new = format!(
+        "{}{}\n{table}{}",
+        &text[..a],
+        HEADLINE.0,
+        &text[b..]
+    );
+    std::fs::write(&path, new).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
+
+fn reproduce(quick: bool, dir: &std::path::Path, committed: bool) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let config = if quick {
+        sfc_study::Config::quick()
+    } else {
+        sfc_study::Config::full()
+    };
+    let bar = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg:32} [{elapsed_precise}] {wide_bar} {pos}/{len} (eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    let progress = Bar {
+        bar,
+        started: Instant::now(),
+    };
+    let study = sfc_study::run(&config, &progress);
+    progress.bar.finish_and_clear();
+    let elapsed = progress.started.elapsed();
+    let mut files = sfc_report::write_csv(&study, dir).map_err(|e| e.to_string())?;
+    files.extend(sfc_report::write_charts(&study, dir).map_err(|e| e.to_string())?);
+    let readme = findings::readme(&study, quick, elapsed);
+    let path = dir.join("README.md");
+    std::fs::write(&path, readme).map_err(|e| format!("{}: {e}", path.display()))?;
+    files.push(path);
+    if committed && !quick {
+        files.push(update_headline(&findings::headline(&study))?);
+    }
+    for f in &files {
+        eprintln!("wrote {}", f.display());
+    }
+    eprintln!("study took {:.1} s", elapsed.as_secs_f64());
+    Ok(())
 }

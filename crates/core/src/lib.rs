@@ -17,6 +17,6 @@ pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};
-pub use linearization::{Linearization, MAX_EDGES_PER_CONTACT};
+pub use linearization::{Linearization, MAX_EDGES_PER_CONTACT, Scheme};
 pub use rowspace::{MAX_AMPLIFICATION, ReducedRhs, RowSpace};
 pub use verify::{Report, Tolerance, VerifyError, verify};

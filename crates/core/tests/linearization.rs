@@ -3,7 +3,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sfc_core::{Linearization, Model};
+use sfc_core::{Linearization, Model, Scheme};
 
 fn models() -> Vec<Model> {
     let mut out = vec![Model::Frictionless];
@@ -15,10 +15,12 @@ fn models() -> Vec<Model> {
     out
 }
 
+/// The paper's grid and GraspIt!'s rings.
 fn grid() -> impl Iterator<Item = Linearization> {
     [3usize, 4, 5, 7, 10, 16, 33, 64]
         .into_iter()
         .flat_map(|j| (1..=8).map(move |k| Linearization::new(j, k).expect("valid grid")))
+        .chain(std::iter::once(Linearization::graspit()))
 }
 
 #[test]
@@ -48,6 +50,12 @@ fn edge_count_follows_eq_10() {
         for lin in grid() {
             let (j, k) = (lin.j(), lin.k());
             let expect = match model {
+                _ if lin.scheme() == Scheme::GraspIt => match model {
+                    Model::Frictionless => 1,
+                    Model::Point { .. } => 8,
+                    Model::SoftLinear { .. } => 10,
+                    Model::SoftElliptic { .. } => 1 + 5 + 8 + 5 + 1,
+                },
                 Model::Frictionless => 1,
                 Model::Point { .. } => j,
                 Model::SoftLinear { .. } => 2 * j - j + 2,
@@ -104,4 +112,23 @@ fn a_point_outside_the_linearization_can_be_inside_the_cone() {
     let mid = [1.0, 0.5, 0.5, 0.0];
     assert!(model.cone_margin(&mid) > 0.29);
     assert_eq!(lin.edges(&model).len(), 4);
+}
+
+#[test]
+fn graspit_rings_sit_at_their_latitudes() {
+    let model = Model::soft_elliptic(0.5, 2.0).expect("valid");
+    let edges = Linearization::graspit().edges(&model);
+    // South pole, 5 at -45 degrees, 8 on the equator, 5 at +45, north pole.
+    let spins: Vec<f64> = edges.iter().map(|s| s[3] / 2.0).collect();
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let expect: Vec<f64> = std::iter::once(-1.0)
+        .chain(std::iter::repeat_n(-h, 5))
+        .chain(std::iter::repeat_n(0.0, 8))
+        .chain(std::iter::repeat_n(h, 5))
+        .chain(std::iter::once(1.0))
+        .collect();
+    assert_eq!(spins.len(), expect.len());
+    for (a, b) in spins.iter().zip(&expect) {
+        assert!((a - b).abs() < 1e-15, "{spins:?}");
+    }
 }

@@ -4,6 +4,7 @@
 //!   field and index;
 //! - [`flask`]: the paper's whirling flask (section 4), Newton-Euler differentiated exactly;
 //! - [`generate`]: seeded random grasps on a sphere, cylinder or box, random wrenches, symmetric rings;
+//! - [`scaling`]: the family behind the O(ml) claim, shared by the benches and the study;
 //! - [`suite`]: the agreement suite, the one scenario set on which all methods are compared.
 //!
 //! Every method, bench and study draws its inputs from here, so they all solve the same problems.
@@ -11,6 +12,7 @@
 mod file;
 pub mod flask;
 pub mod generate;
+pub mod scaling;
 pub mod suite;
 
 pub use file::{Scenario, ScenarioError};

@@ -1,0 +1,595 @@
+//! The charts, each drawn once for any plotters backend and written as SVG and PNG.
+
+use crate::ReportError;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use sfc_core::{Linearization, Model};
+use sfc_study::flask::FlaskRow;
+use sfc_study::scaling::ScalingRow;
+use sfc_study::sweep::SweepRow;
+use std::path::{Path, PathBuf};
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// One chart: drawn on any backend.
+pub trait Chart {
+    /// The file name without extension.
+    fn name(&self) -> &'static str;
+    /// Pixel size.
+    fn size(&self) -> (u32, u32);
+    /// Draws the chart on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
+}
+
+/// Writes `chart` as `<dir>/<name>.svg` and `<dir>/<name>.png`.
+pub fn write(chart: &impl Chart, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    crate::fonts()?;
+    let err = |e: String| ReportError::Draw {
+        chart: chart.name(),
+        detail: e,
+    };
+    let svg = dir.join(format!("{}.svg", chart.name()));
+    {
+        let root = SVGBackend::new(&svg, chart.size()).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        chart.draw(&root).map_err(|e| err(e.to_string()))?;
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    let png = dir.join(format!("{}.png", chart.name()));
+    {
+        let root = BitMapBackend::new(&png, chart.size()).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        chart.draw(&root).map_err(|e| err(e.to_string()))?;
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    Ok(vec![svg, png])
+}
+
+const FONT: &str = "sans-serif";
+
+/// Colours that stay apart in print (the Tableau 10 set).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn method_color(method: &str) -> RGBColor {
+    match method {
+        "polar" => PALETTE[0],
+        "polar-warm" => PALETTE[7],
+        "l1lp-microlp" => PALETTE[3],
+        "l1lp-clarabel" => PALETTE[4],
+        "l1lp-highs" => PALETTE[5],
+        "socp" => PALETTE[2],
+        _ => PALETTE[6],
+    }
+}
+
+fn model_color(model: &str) -> RGBColor {
+    match model {
+        "point" => PALETTE[3],
+        "soft-linear" => PALETTE[0],
+        _ => PALETTE[1],
+    }
+}
+
+/// The paper's Fig. 1: the sections `S_l` (bicone, eq. 7) and `S_e` (ellipsoid, eq. 8) at
+/// `f_n = 1`, with the inscribed polytopes of the linearization, in normalized coordinates
+/// (`f_o / mu`, `f_t / mu`, `f_s / mu_s`), drawn from the edges the code actually uses.
+#[derive(Debug, Clone, Copy)]
+pub struct Fig1 {
+    /// `J`.
+    pub j: usize,
+    /// `K` of the ellipsoid's polytope (the bicone's is always 1).
+    pub k: usize,
+}
+
+type P3 = (f64, f64, f64);
+
+/// Plotters' 3-D y axis is vertical: (f_o, f_t, f_s) goes to (x, z, y).
+fn p3(o: f64, t: f64, s: f64) -> P3 {
+    (o, s, t)
+}
+
+/// The polytope of `edges` (south pole, rings of `n` south to north, north pole): its faces.
+fn polytope_faces(edges: &[[f64; 4]], n: usize) -> Vec<Vec<P3>> {
+    let v: Vec<P3> = edges.iter().map(|e| p3(e[1], e[2], e[3])).collect();
+    let rings = (v.len() - 2) / n;
+    let at = |r: usize, j: usize| v[1 + r * n + j % n];
+    let mut faces = Vec::new();
+    for j in 0..n {
+        faces.push(vec![v[0], at(0, j), at(0, j + 1)]);
+        faces.push(vec![v[v.len() - 1], at(rings - 1, j), at(rings - 1, j + 1)]);
+        for r in 0..rings.saturating_sub(1) {
+            faces.push(vec![at(r, j), at(r, j + 1), at(r + 1, j + 1), at(r + 1, j)]);
+        }
+    }
+    faces
+}
+
+impl Chart for Fig1 {
+    fn name(&self) -> &'static str {
+        "fig1-linearization"
+    }
+    fn size(&self) -> (u32, u32) {
+        (1400, 720)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Fig. 1: sections of the soft-finger cones at f_n = 1 and their inscribed polytopes (J = {})",
+                self.j
+            ),
+            (FONT, 26),
+        )?;
+        let panels = root.split_evenly((1, 2));
+        let unit = Model::SoftLinear { mu: 1.0, mu_s: 1.0 };
+        let unit_e = Model::SoftElliptic { mu: 1.0, mu_s: 1.0 };
+        let (lin_l, lin_e) = match (
+            Linearization::new(self.j, 1),
+            Linearization::new(self.j, self.k),
+        ) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => return Ok(()),
+        };
+        let cases = [
+            (
+                format!(
+                    "S_l (eq. 7, bicone): linear model, K = 1, {} edges",
+                    lin_l.edges_per_contact(&unit)
+                ),
+                lin_l.edges(&unit),
+                true,
+            ),
+            (
+                format!(
+                    "S_e (eq. 8, ellipsoid): elliptic model, K = {}, {} edges",
+                    self.k,
+                    lin_e.edges_per_contact(&unit_e)
+                ),
+                lin_e.edges(&unit_e),
+                false,
+            ),
+        ];
+        for (panel, (title, edges, bicone)) in panels.iter().zip(cases) {
+            let mut chart = ChartBuilder::on(panel)
+                .caption(title, (FONT, 20))
+                .margin(20)
+                .build_cartesian_3d(-1.2..1.2, -1.2..1.2, -1.2..1.2)?;
+            chart.with_projection(|mut p| {
+                p.yaw = 0.55;
+                p.pitch = 0.3;
+                p.scale = 0.72;
+                p.into_matrix()
+            });
+            chart
+                .configure_axes()
+                .light_grid_style(BLACK.mix(0.08))
+                .max_light_lines(2)
+                .label_style((FONT, 13))
+                .draw()?;
+            // The exact boundary as a wireframe: parallels and meridians.
+            let grey = BLACK.mix(0.35).stroke_width(1);
+            let radius = |s: f64| {
+                if bicone {
+                    1.0 - s.abs()
+                } else {
+                    (1.0 - s * s).max(0.0).sqrt()
+                }
+            };
+            let parallels: Vec<f64> = (-5..=5).map(|i| i as f64 / 6.0).collect();
+            for (i, &s) in parallels.iter().enumerate() {
+                let pts: Vec<P3> = (0..=72)
+                    .map(|a| {
+                        let th = a as f64 * std::f64::consts::TAU / 72.0;
+                        p3(radius(s) * th.cos(), radius(s) * th.sin(), s)
+                    })
+                    .collect();
+                let series = chart.draw_series(LineSeries::new(pts, grey))?;
+                if i == 0 {
+                    series
+                        .label(if bicone {
+                            "exact section S_l: |f_o, f_t| / mu + |f_s| / mu_s <= 1"
+                        } else {
+                            "exact section S_e: (f_o^2 + f_t^2) / mu^2 + f_s^2 / mu_s'^2 <= 1"
+                        })
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey));
+                }
+            }
+            for m in 0..12 {
+                let th = m as f64 * std::f64::consts::TAU / 12.0;
+                let pts: Vec<P3> = (-40..=40)
+                    .map(|i| {
+                        let s = i as f64 / 40.0;
+                        p3(radius(s) * th.cos(), radius(s) * th.sin(), s)
+                    })
+                    .collect();
+                chart.draw_series(LineSeries::new(pts, grey))?;
+            }
+            // The inscribed polytope: translucent faces, dark edges, vertices.
+            let color = if bicone { PALETTE[0] } else { PALETTE[1] };
+            let n = self.j;
+            let faces = polytope_faces(&edges, n);
+            chart.draw_series(
+                faces
+                    .iter()
+                    .map(|f| Polygon::new(f.clone(), color.mix(0.12).filled())),
+            )?;
+            let edge_style = color.stroke_width(2);
+            let mut first = true;
+            for f in &faces {
+                let mut loop_pts = f.clone();
+                loop_pts.push(f[0]);
+                let s = chart.draw_series(LineSeries::new(loop_pts, edge_style))?;
+                if first {
+                    s.label("inscribed polytope (eq. 9-10): vertices on the boundary")
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 24, y)], edge_style)
+                        });
+                    first = false;
+                }
+            }
+            chart.draw_series(
+                edges
+                    .iter()
+                    .map(|e| Circle::new(p3(e[1], e[2], e[3]), 3, color.filled())),
+            )?;
+            let label = (FONT, 16).into_font().color(&BLACK);
+            chart.draw_series([
+                Text::new("f_o / (mu f_n) [1]", p3(-0.3, 1.9, -1.2), label.clone()),
+                Text::new("f_t / (mu f_n) [1]", p3(1.6, -0.2, -1.2), label.clone()),
+                Text::new("f_s / (mu_s f_n) [1]", p3(-1.3, 1.3, 1.3), label.clone()),
+            ])?;
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+/// The paper's Fig. 3: each finger's `f_n, f_o, f_t, f_s` along the flask trajectory, the polar
+/// method (`J = 10, K = 1`) solid and the exact SOCP dashed.
+#[derive(Debug, Clone)]
+pub struct Fig3<'a> {
+    /// The rows of `flask-forces.csv`.
+    pub rows: &'a [FlaskRow],
+    /// The model drawn.
+    pub model: &'a str,
+}
+
+impl Chart for Fig3<'_> {
+    fn name(&self) -> &'static str {
+        "fig3-flask-forces"
+    }
+    fn size(&self) -> (u32, u32) {
+        (1400, 950)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Fig. 3: finger forces on the whirling flask ({} model, mu = 0.2, mu_s = 0.4 mm): polar J = 10, K = 1 solid, exact SOCP dashed",
+                self.model
+            ),
+            (FONT, 22),
+        )?;
+        let rows: Vec<&FlaskRow> = self.rows.iter().filter(|r| r.model == self.model).collect();
+        type Component = (&'static str, &'static str, fn(&FlaskRow) -> f64);
+        let comps: [Component; 4] = [
+            ("normal force f_n", "f_n [N]", |r| r.f_n),
+            (
+                "tangential force f_o (along the flask axis)",
+                "f_o [N]",
+                |r| r.f_o,
+            ),
+            ("tangential force f_t", "f_t [N]", |r| r.f_t),
+            ("spin moment f_s", "f_s [N mm]", |r| r.f_s),
+        ];
+        let t_max = rows.iter().map(|r| r.t).fold(0.0, f64::max).max(1e-9);
+        for (idx, (area, (title, unit, get))) in
+            root.split_evenly((2, 2)).iter().zip(comps).enumerate()
+        {
+            let vals: Vec<f64> = rows.iter().map(|r| get(r)).collect();
+            let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+                let pad = ((hi - lo) * 0.08).max(1e-3);
+                (lo - pad, hi + pad)
+            } else {
+                (-1.0, 1.0)
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 19))
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..t_max, lo..hi)?;
+            chart
+                .configure_mesh()
+                .x_desc("time t [s]")
+                .y_desc(unit)
+                .y_label_formatter(&|v: &f64| {
+                    format!("{:.1}", if v.abs() < 1e-9 { 0.0 } else { *v })
+                })
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .light_line_style(BLACK.mix(0.05))
+                .draw()?;
+            for finger in 1..=3 {
+                let color = PALETTE[finger - 1];
+                let pts = |method: &str| -> Vec<(f64, f64)> {
+                    rows.iter()
+                        .filter(|r| r.finger == finger && r.method == method)
+                        .map(|r| (r.t, get(r)))
+                        .collect()
+                };
+                let solid = color.stroke_width(2);
+                let s = chart.draw_series(LineSeries::new(pts("polar"), solid))?;
+                if idx == 0 {
+                    s.label(format!("finger {finger}, polar (J = 10, K = 1)"))
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], solid));
+                }
+                let dashed = color.mix(0.9).stroke_width(2);
+                let s = chart.draw_series(DashedLineSeries::new(pts("socp"), 7, 5, dashed))?;
+                if idx == 0 {
+                    s.label(format!("finger {finger}, exact SOCP"))
+                        .legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (7, 0)], dashed)
+                                + PathElement::new(vec![(12, 0), (19, 0)], dashed)
+                        });
+                }
+            }
+            if idx == 0 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font((FONT, 13))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK.mix(0.4))
+                    .draw()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if lo.is_finite() && hi.is_finite() {
+        (lo / 2.0, hi * 2.0)
+    } else {
+        (1e-3, 1.0)
+    }
+}
+
+fn sci(v: &f64) -> String {
+    if *v >= 0.01 && *v < 10_000.0 {
+        let s = format!("{v}");
+        if s.len() <= 6 { s } else { format!("{v:.3}") }
+    } else {
+        format!("{v:.0e}")
+    }
+}
+
+/// p95 excess against cost, one point per `(J, K)` cell of the polar method on the random
+/// families, Pareto fronts drawn, MuJoCo's and GraspIt!'s linearizations labelled.
+#[derive(Debug, Clone)]
+pub struct AccuracyVsCost<'a> {
+    /// The sweep's rows (those of `scenario`, method `polar`, are drawn).
+    pub rows: &'a [SweepRow],
+    /// The scenario drawn.
+    pub scenario: &'a str,
+}
+
+impl Chart for AccuracyVsCost<'_> {
+    fn name(&self) -> &'static str {
+        "accuracy-vs-cost"
+    }
+    fn size(&self) -> (u32, u32) {
+        (1500, 720)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Accuracy against cost of the linearization ({} grasps, polar method): one point per (J, K)",
+                self.scenario
+            ),
+            (FONT, 24),
+        )?;
+        let rows: Vec<SweepRow> = self
+            .rows
+            .iter()
+            .filter(|r| r.scenario == self.scenario && r.method == "polar")
+            .cloned()
+            .collect();
+        type Cost = fn(&SweepRow) -> Option<f64>;
+        let panels: [(&str, &str, Cost); 2] = [
+            (
+                "against time per solve",
+                "median time per solve, polar cold [us] (log)",
+                |r| r.time_median_ns.map(|t| t / 1e3),
+            ),
+            (
+                "against edges per contact",
+                "edges per contact l (log)",
+                |r| r.edges_per_contact.map(|e| e as f64),
+            ),
+        ];
+        let (ylo, yhi) = log_range(rows.iter().filter_map(|r| r.excess_p95));
+        for (pi, (area, (title, xdesc, cost))) in
+            root.split_evenly((1, 2)).iter().zip(panels).enumerate()
+        {
+            let (xlo, xhi) = log_range(rows.iter().filter_map(cost));
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 20))
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(80)
+                .build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc(xdesc)
+                .y_desc("p95 of relative excess s / s_exact - 1 [1] (log)")
+                .x_label_formatter(&sci)
+                .y_label_formatter(&sci)
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .light_line_style(BLACK.mix(0.05))
+                .draw()?;
+            let front = sfc_study::recommend::pareto(&rows, cost);
+            for model in ["point", "soft-linear", "soft-elliptic"] {
+                let color = model_color(model);
+                let pts: Vec<(f64, f64, bool)> = rows
+                    .iter()
+                    .zip(&front)
+                    .filter(|(r, _)| r.model == model)
+                    .filter_map(|(r, f)| {
+                        let (x, y) = (cost(r)?, r.excess_p95?);
+                        (x > 0.0 && y > 0.0 && y.is_finite()).then_some((x, y, *f))
+                    })
+                    .collect();
+                chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&(x, y, _)| Circle::new((x, y), 4, color.mix(0.55).filled())),
+                    )?
+                    .label(format!("{model}: one cell (J, K)"))
+                    .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.55).filled()));
+                let mut f: Vec<(f64, f64)> =
+                    pts.iter().filter(|p| p.2).map(|p| (p.0, p.1)).collect();
+                f.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let style = color.stroke_width(2);
+                chart
+                    .draw_series(LineSeries::new(f, style))?
+                    .label(format!("{model}: Pareto front"))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+            }
+            // The named rows of popular tools.
+            for r in rows.iter().filter(|r| !r.label.is_empty()) {
+                let (Some(x), Some(y)) = (cost(r), r.excess_p95) else {
+                    continue;
+                };
+                if !(x > 0.0 && y > 0.0 && y.is_finite()) {
+                    continue;
+                }
+                let name = match r.label.as_str() {
+                    "mujoco-condim4" => format!("MuJoCo pyramid ({})", r.model),
+                    "graspit" => "GraspIt! ellipsoid (20 edges)".to_string(),
+                    other => other.to_string(),
+                };
+                chart.draw_series([EmptyElement::at((x, y))
+                    + Cross::new((0, 0), 7, BLACK.stroke_width(2))
+                    + Text::new(name, (8, -18), (FONT, 14).into_font().color(&BLACK))])?;
+            }
+            if pi == 0 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font((FONT, 14))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK.mix(0.4))
+                    .draw()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Log-log time per solve against `ml`, per method, with the fitted slopes in the legend.
+#[derive(Debug, Clone)]
+pub struct Scaling<'a> {
+    /// The rows of `scaling.csv`.
+    pub rows: &'a [ScalingRow],
+}
+
+impl Chart for Scaling<'_> {
+    fn name(&self) -> &'static str {
+        "scaling"
+    }
+    fn size(&self) -> (u32, u32) {
+        (1500, 760)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            "Cost against problem size ml (the paper's O(ml) claim): median time per solve, log-log, slope of the fit [95% interval]",
+            (FONT, 22),
+        )?;
+        let series = [
+            ("m", "varying m at l = 12 (J = 10, K = 1)"),
+            ("l", "varying l at m = 8"),
+        ];
+        let (ylo, yhi) = log_range(
+            self.rows
+                .iter()
+                .filter_map(|r| r.time_median_ns.map(|t| t / 1e3)),
+        );
+        for (area, (key, title)) in root.split_evenly((1, 2)).iter().zip(series) {
+            let rows: Vec<&ScalingRow> = self.rows.iter().filter(|r| r.series == key).collect();
+            let (xlo, xhi) = log_range(rows.iter().map(|r| r.ml as f64));
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 20))
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(80)
+                .build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc("primitive wrenches ml (log)")
+                .y_desc("median time per solve [us] (log)")
+                .x_label_formatter(&sci)
+                .y_label_formatter(&sci)
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .light_line_style(BLACK.mix(0.05))
+                .draw()?;
+            let mut methods: Vec<&str> = Vec::new();
+            for r in &rows {
+                if !methods.contains(&r.method.as_str()) {
+                    methods.push(&r.method);
+                }
+            }
+            for method in methods {
+                let color = method_color(method);
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.method == method)
+                    .filter_map(|r| r.time_median_ns.map(|t| (r.ml as f64, t / 1e3)))
+                    .collect();
+                let fit = rows.iter().find(|r| r.method == method);
+                let label = match fit.and_then(|r| r.slope.zip(r.slope_low).zip(r.slope_high)) {
+                    Some(((s, lo), hi)) => format!("{method}: slope {s:.2} [{lo:.2}, {hi:.2}]"),
+                    None => format!("{method}: too few points for a slope"),
+                };
+                let style = color.stroke_width(2);
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), style))?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .label_font((FONT, 14))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .draw()?;
+        }
+        Ok(())
+    }
+}

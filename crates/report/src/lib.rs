@@ -1,0 +1,91 @@
+//! `sfc-report`: the study's rows as CSV files and charts (SVG and PNG). The only crate that
+//! draws. Text is rasterized with the pure-Rust `ab_glyph` from a font committed beside this
+//! crate (`fonts/DejaVuSans.ttf`), so no system font is needed.
+
+pub mod charts;
+pub mod csv;
+
+use sfc_study::Study;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a report could not be written.
+#[derive(Debug, Error)]
+pub enum ReportError {
+    /// A file could not be written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A chart could not be drawn.
+    #[error("chart {chart}: {detail}")]
+    Draw {
+        /// The chart's name.
+        chart: &'static str,
+        /// The backend's message.
+        detail: String,
+    },
+    /// The committed font could not be loaded.
+    #[error("the committed font could not be loaded")]
+    Font,
+}
+
+static FONT_BYTES: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// Registers the committed font as `sans-serif` (once).
+pub(crate) fn fonts() -> Result<(), ReportError> {
+    static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, FONT_BYTES)
+            .is_ok()
+    });
+    if ok { Ok(()) } else { Err(ReportError::Font) }
+}
+
+fn write_file(path: PathBuf, text: &str) -> Result<PathBuf, ReportError> {
+    std::fs::write(&path, text).map_err(|source| ReportError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
+
+/// Writes the four CSV files into `dir`; returns their paths.
+pub fn write_csv(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    Ok(vec![
+        write_file(dir.join("sweep.csv"), &csv::sweep(study))?,
+        write_file(dir.join("scaling.csv"), &csv::scaling(study))?,
+        write_file(dir.join("recommend.csv"), &csv::recommend(study))?,
+        write_file(dir.join("flask-forces.csv"), &csv::flask(study))?,
+    ])
+}
+
+/// Draws the four charts into `dir` (SVG and PNG each); returns their paths.
+pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = Vec::new();
+    out.extend(charts::write(&charts::Fig1 { j: 10, k: 3 }, dir)?);
+    out.extend(charts::write(
+        &charts::Fig3 {
+            rows: &study.flask,
+            model: "soft-linear",
+        },
+        dir,
+    )?);
+    out.extend(charts::write(
+        &charts::AccuracyVsCost {
+            rows: &study.sweep,
+            scenario: "random",
+        },
+        dir,
+    )?);
+    out.extend(charts::write(
+        &charts::Scaling {
+            rows: &study.scaling,
+        },
+        dir,
+    )?);
+    Ok(out)
+}

@@ -1,0 +1,77 @@
+//! `sfc-study`: the swept-`(J, K)` study and the scaling runs. It runs the methods and measures;
+//! it draws nothing and writes no file (that is `sfc-report`'s job, and the harness's).
+//!
+//! - [`sweep`]: every cell of the `(J, K)` grid on the flask and on seeded random families, each
+//!   answer checked with `verify` and compared with the exact SOCP on the same wrench; the
+//!   accuracy pass runs in parallel (rayon), the timings one at a time.
+//! - [`scaling`]: time per solve against `ml` for every method, with log-log slopes.
+//! - [`flask`]: the paper's Fig. 3 data.
+//! - [`recommend`]: the cheapest cell per tolerance, and the Pareto front.
+//!
+//! Timing is in-process ([`timing`]): the clock is read around solves, never around set-up, so a
+//! method's grasp-only work (its constructor) is never counted as per-wrench cost.
+
+pub mod config;
+pub mod flask;
+pub mod methods;
+pub mod recommend;
+pub mod scaling;
+pub mod sets;
+pub mod stats;
+pub mod sweep;
+pub mod timing;
+
+pub use config::Config;
+pub use methods::Method;
+
+/// Progress of a long run: a stage with a number of steps, then one tick per step. `Sync`, since
+/// the parallel accuracy pass ticks from several threads.
+pub trait Progress: Sync {
+    /// A new stage of `total` steps.
+    fn stage(&self, name: &str, total: u64);
+    /// One step done.
+    fn tick(&self);
+}
+
+/// No progress display.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Progress for Silent {
+    fn stage(&self, _: &str, _: u64) {}
+    fn tick(&self) {}
+}
+
+/// Everything the study produces.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// `reports/sweep.csv`.
+    pub sweep: Vec<sweep::SweepRow>,
+    /// `reports/scaling.csv`.
+    pub scaling: Vec<scaling::ScalingRow>,
+    /// `reports/recommend.csv`.
+    pub recommend: Vec<recommend::RecommendRow>,
+    /// `reports/flask-forces.csv`.
+    pub flask: Vec<flask::FlaskRow>,
+    /// Flask points left out of `flask` because an answer failed.
+    pub flask_failures: usize,
+}
+
+/// Runs the whole study with every method compiled in.
+pub fn run(config: &Config, progress: &dyn Progress) -> Study {
+    let methods = Method::all();
+    let sets = sets::sets(config);
+    let sweep = sweep::run(config, &sets, &methods, progress);
+    let recommend = recommend::recommend(&sweep);
+    progress.stage("flask forces", 1);
+    let (flask, flask_failures) = flask::run(config);
+    progress.tick();
+    let scaling = scaling::run(config, &methods, progress);
+    Study {
+        sweep,
+        scaling,
+        recommend,
+        flask,
+        flask_failures,
+    }
+}

@@ -1,0 +1,77 @@
+//! The methods the study compares, built by name for a grasp.
+
+use sfc_core::{Contact, DistributeError, Distributor, Grasp, Linearization};
+use sfc_polar::Polar;
+use sfc_socp::Socp;
+
+/// One method of the comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The polar LP, every solve cold (from the grasp's precomputed start vertices).
+    PolarCold,
+    /// The polar LP, each solve warm-started from the previous wrench's optimum.
+    PolarWarm,
+    /// The direct 1-norm LP on a general backend (`microlp`, `clarabel`, `highs`).
+    L1lp(&'static str),
+    /// The exact SOCP (no linearization).
+    Socp,
+}
+
+impl Method {
+    /// Every method compiled into this build: polar cold and warm, each l1lp backend, socp.
+    pub fn all() -> Vec<Method> {
+        let mut out = vec![Method::PolarCold, Method::PolarWarm];
+        out.extend(sfc_l1lp::BACKENDS.iter().map(|b| Method::L1lp(b)));
+        out.push(Method::Socp);
+        out
+    }
+
+    /// The name in the reports: `polar`, `polar-warm`, `l1lp-<backend>`, `socp`.
+    pub fn name(&self) -> String {
+        match self {
+            Method::PolarCold => "polar".to_string(),
+            Method::PolarWarm => "polar-warm".to_string(),
+            Method::L1lp(b) => format!("l1lp-{b}"),
+            Method::Socp => "socp".to_string(),
+        }
+    }
+
+    /// Whether the method reports its pivots or iterations (microlp does not expose them).
+    pub fn counts_iterations(&self) -> bool {
+        !matches!(self, Method::L1lp("microlp"))
+    }
+
+    /// Whether the method uses the linearization (all but the SOCP).
+    pub fn linearized(&self) -> bool {
+        !matches!(self, Method::Socp)
+    }
+
+    /// The method on `contacts` with `lin` (ignored by the SOCP). Grasp-only work (primitive
+    /// wrenches, start vertices, solver set-up) is done here, outside any timing.
+    pub fn build(
+        &self,
+        contacts: &[Contact],
+        lin: Linearization,
+    ) -> Result<Box<dyn Distributor>, DistributeError> {
+        let grasp = || {
+            Grasp::new(contacts.to_vec(), lin).map_err(|e| DistributeError::Failed {
+                method: self.name(),
+                detail: e.to_string(),
+            })
+        };
+        Ok(match self {
+            Method::PolarCold => Box::new(Polar::new(grasp()?).warm_start(false)),
+            Method::PolarWarm => Box::new(Polar::new(grasp()?).warm_start(true)),
+            Method::L1lp(b) => match sfc_l1lp::backend(b, grasp()?) {
+                Some(r) => r?,
+                None => {
+                    return Err(DistributeError::Failed {
+                        method: self.name(),
+                        detail: "backend not compiled in".to_string(),
+                    });
+                }
+            },
+            Method::Socp => Box::new(Socp::new(contacts.to_vec())?),
+        })
+    }
+}

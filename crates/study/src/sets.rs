@@ -1,0 +1,143 @@
+//! The scenario sets the sweep runs over: the flask trajectory in both soft models, and seeded
+//! families of random grasps of every friction model on a sphere, a cylinder and a box.
+
+use crate::config::Config;
+use sfc_core::{Contact, Grasp, Linearization, Model, Wrench};
+use sfc_scenarios::generate::{self, GraspSpec, ModelKind};
+use sfc_scenarios::{flask, suite};
+
+/// One grasp and its wrenches.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    /// The contacts.
+    pub contacts: Vec<Contact>,
+    /// The external wrenches, in order (a trajectory's order for the flask).
+    pub wrenches: Vec<Wrench>,
+    /// The instant of each wrench, for trajectories.
+    pub times: Option<Vec<f64>>,
+}
+
+/// A named set of grasps of one model.
+#[derive(Debug, Clone)]
+pub struct Set {
+    /// `flask` or `random`.
+    pub scenario: &'static str,
+    /// The friction model of every contact.
+    pub model: ModelKind,
+    /// The grasps.
+    pub instances: Vec<Instance>,
+    /// For each instance, the indices of its wrenches that are timed: all of a timed random
+    /// grasp's, evenly spaced points of the flask (in trajectory order), none for the instances
+    /// not timed (`Config::timing_grasps` of each family are, spread over its sizes).
+    pub timing: Vec<Vec<usize>>,
+}
+
+/// The models the sweep covers (frictionless contacts have nothing to linearize).
+pub const MODELS: [ModelKind; 3] = [
+    ModelKind::Point,
+    ModelKind::SoftLinear,
+    ModelKind::SoftElliptic,
+];
+
+/// The name of a model kind in the reports: `point`, `soft-linear`, `soft-elliptic`.
+pub fn model_name(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Frictionless => "frictionless",
+        ModelKind::Point => "point",
+        ModelKind::SoftLinear => "soft-linear",
+        ModelKind::SoftElliptic => "soft-elliptic",
+    }
+}
+
+/// The flask in the paper's coefficients (`mu = 0.2`, `mu_s = 0.4` mm), for a soft model.
+pub fn flask_model(kind: ModelKind) -> Option<Model> {
+    match kind {
+        ModelKind::SoftLinear => Some(Model::SoftLinear { mu: 0.2, mu_s: 0.4 }),
+        ModelKind::SoftElliptic => Some(Model::SoftElliptic { mu: 0.2, mu_s: 0.4 }),
+        _ => None,
+    }
+}
+
+/// Every set of the sweep: the flask for the two soft models, then one random family per model.
+///
+/// Random grasps are kept only if they are force-closure with the coarsest cones of the grid
+/// (`J = 3`, `K = 1`), so that no point of the family is infeasible for a reason that has nothing
+/// to do with the linearization; the draws that are not are skipped (seeded, so the same ones
+/// every run). Wrenches: forces up to 2 N, moments up to 80 N mm in a random direction.
+pub fn sets(config: &Config) -> Vec<Set> {
+    let mut out = Vec::new();
+    for kind in MODELS {
+        let Some(model) = flask_model(kind) else {
+            continue;
+        };
+        let Ok(s) = flask::scenario(config.flask_points, model) else {
+            continue;
+        };
+        let n = s.wrenches.len();
+        let step = (n / config.timing_flask_points.max(1)).max(1);
+        let timing = (0..n).step_by(step).collect();
+        out.push(Set {
+            scenario: "flask",
+            model: kind,
+            instances: vec![Instance {
+                contacts: s.contacts,
+                wrenches: s.wrenches,
+                times: s.times,
+            }],
+            timing: vec![timing],
+        });
+    }
+    let coarse = Linearization::new(3, 1).ok();
+    for (index, kind) in MODELS.into_iter().enumerate() {
+        let mut rng = generate::rng(20050 + index as u64);
+        let mut instances = Vec::new();
+        for &m in &config.m_values {
+            for shape in suite::SHAPES {
+                for _ in 0..config.grasps_per_shape_m {
+                    // Up to 64 draws for one force-closure grasp.
+                    for _ in 0..64 {
+                        let Ok(contacts) = GraspSpec::new(shape, m, kind).sample(&mut rng) else {
+                            continue;
+                        };
+                        let wrenches =
+                            generate::wrenches(&mut rng, config.wrenches_per_grasp, 2.0, 80.0);
+                        if coarse.is_some_and(|lin| closed(&contacts, lin)) {
+                            instances.push(Instance {
+                                contacts,
+                                wrenches,
+                                times: None,
+                            });
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        // Time a spread of sizes: the instances are in order of m, so take them evenly spaced.
+        let t = config.timing_grasps.min(instances.len());
+        let timing = (0..instances.len())
+            .map(|i| {
+                let timed = t > 0 && (0..t).any(|q| q * instances.len() / t == i);
+                if timed {
+                    (0..instances[i].wrenches.len()).collect()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
+        out.push(Set {
+            scenario: "random",
+            model: kind,
+            instances,
+            timing,
+        });
+    }
+    out
+}
+
+fn closed(contacts: &[Contact], lin: Linearization) -> bool {
+    Grasp::new(contacts.to_vec(), lin)
+        .ok()
+        .and_then(|g| sfc_polar::force_closure(&g).ok())
+        .is_some_and(|c| c.force_closure)
+}

@@ -1,0 +1,380 @@
+//! The swept-(J, K) study: for every grid cell and method, accuracy against the exact SOCP on the
+//! same wrenches, cost, and how often the paper's Step 4 needed the correction.
+
+use crate::Progress;
+use crate::config::Config;
+use crate::methods::Method;
+use crate::sets::{Set, model_name};
+use crate::stats;
+use crate::timing::{Budget, measure};
+use rayon::prelude::*;
+use sfc_core::{
+    Contact, DistributeError, Distribution, Grasp, Linearization, Scheme, Tolerance, Wrench, verify,
+};
+use sfc_polar::Polar;
+use sfc_scenarios::generate::ModelKind;
+use sfc_socp::Socp;
+
+/// Every returned answer is checked with [`verify`] at this relative tolerance: loose enough for
+/// every backend's stated accuracy (clarabel's 1e-7), tight enough that a wrong answer is counted.
+pub const VERIFY_TOL: f64 = 1e-6;
+
+/// One cell of the `(J, K)` grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// The linearization.
+    pub lin: Linearization,
+    /// `mujoco-condim4` (`J = 4, K = 1`: MuJoCo's pyramidal cone), `graspit` (GraspIt!'s rings),
+    /// or empty.
+    pub label: &'static str,
+}
+
+/// The grid of one model: `J` over `config.j_values` with `K = 1` for the point and soft-linear
+/// models, `J x K` for soft-elliptic plus GraspIt!'s rings.
+pub fn cells(config: &Config, model: ModelKind) -> Vec<Cell> {
+    let ks: &[usize] = match model {
+        ModelKind::SoftElliptic => &config.k_values,
+        _ => &[1],
+    };
+    let mut out = Vec::new();
+    for &k in ks {
+        for &j in &config.j_values {
+            if let Ok(lin) = Linearization::new(j, k) {
+                let label = if (j, k) == (4, 1) {
+                    "mujoco-condim4"
+                } else {
+                    ""
+                };
+                out.push(Cell { lin, label });
+            }
+        }
+    }
+    if model == ModelKind::SoftElliptic {
+        out.push(Cell {
+            lin: Linearization::graspit(),
+            label: "graspit",
+        });
+    }
+    out
+}
+
+/// The exact least `s` of every wrench of a set (SOCP), `None` where the exact cones cannot
+/// balance it or the SOCP failed (both counted).
+#[derive(Debug, Clone)]
+pub struct Exact {
+    /// `s[instance][wrench]`.
+    pub s: Vec<Vec<Option<f64>>>,
+    /// Wrenches the exact cones cannot balance.
+    pub infeasible: usize,
+    /// Wrenches on which the SOCP failed (not infeasible, no answer).
+    pub failures: usize,
+}
+
+/// Solves every wrench of `set` with the SOCP, instances in parallel.
+pub fn exact(set: &Set) -> Exact {
+    let per: Vec<(Vec<Option<f64>>, usize, usize)> = set
+        .instances
+        .par_iter()
+        .map(|inst| {
+            let (mut inf, mut fail) = (0, 0);
+            let mut out = vec![None; inst.wrenches.len()];
+            match Socp::new(inst.contacts.clone()) {
+                Ok(mut socp) => {
+                    for (o, w) in out.iter_mut().zip(&inst.wrenches) {
+                        match socp.distribute_checked(&inst.contacts, w) {
+                            Answer::Solved(d) => *o = Some(d.s),
+                            Answer::Infeasible => inf += 1,
+                            Answer::Failed => fail += 1,
+                        }
+                    }
+                }
+                Err(_) => fail += inst.wrenches.len(),
+            }
+            (out, inf, fail)
+        })
+        .collect();
+    Exact {
+        infeasible: per.iter().map(|p| p.1).sum(),
+        failures: per.iter().map(|p| p.2).sum(),
+        s: per.into_iter().map(|p| p.0).collect(),
+    }
+}
+
+/// One answer, judged.
+enum Answer {
+    Solved(Distribution),
+    Infeasible,
+    /// An error other than infeasibility, or an answer that fails [`verify`].
+    Failed,
+}
+
+trait Checked {
+    fn distribute_checked(&mut self, contacts: &[Contact], w: &Wrench) -> Answer;
+}
+
+impl<D: sfc_core::Distributor + ?Sized> Checked for D {
+    fn distribute_checked(&mut self, contacts: &[Contact], w: &Wrench) -> Answer {
+        judge(contacts, w, self.distribute(w))
+    }
+}
+
+fn judge(contacts: &[Contact], w: &Wrench, r: Result<Distribution, DistributeError>) -> Answer {
+    match r {
+        Ok(d) if verify(contacts, w, &d, Tolerance::uniform(VERIFY_TOL)).is_ok() => {
+            Answer::Solved(d)
+        }
+        Ok(_) => Answer::Failed,
+        Err(DistributeError::Infeasible) => Answer::Infeasible,
+        Err(_) => Answer::Failed,
+    }
+}
+
+/// One row of `reports/sweep.csv`. Empty (`None`) where a column does not apply: no `J`, `K` or
+/// excess for the SOCP (it is the reference), no excess where no wrench could be compared.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// `flask` or `random`.
+    pub scenario: String,
+    /// `point`, `soft-linear` or `soft-elliptic`.
+    pub model: String,
+    /// `J` (for GraspIt!'s rings: its widest ring, 8).
+    pub j: Option<usize>,
+    /// `K` as the model uses it (1 for point and soft-linear; GraspIt!: 2).
+    pub k: Option<usize>,
+    /// `paper` or `graspit`.
+    pub linearization: String,
+    /// `mujoco-condim4`, `graspit` or empty.
+    pub label: String,
+    /// `l`, edges per contact.
+    pub edges_per_contact: Option<usize>,
+    /// `ml`: the median over the set's grasps (the flask: exactly `3 l`).
+    pub primitive_wrenches: Option<usize>,
+    /// `polar`, `polar-warm`, `l1lp-<backend>`, `socp`.
+    pub method: String,
+    /// Wrenches compared with the SOCP (all of the set for `polar`; the timed ones otherwise).
+    pub accuracy_samples: usize,
+    /// Relative excess `s / s_exact - 1`: median.
+    pub excess_median: Option<f64>,
+    /// 95th percentile.
+    pub excess_p95: Option<f64>,
+    /// Largest.
+    pub excess_max: Option<f64>,
+    /// Wrenches the exact cones balance and the linearized ones cannot (excess `+inf`, counted in
+    /// the quantiles).
+    pub infeasible: usize,
+    /// Median time per solve (ns), in-process, single-threaded.
+    pub time_median_ns: Option<f64>,
+    /// Timing samples behind the median.
+    pub timing_samples: usize,
+    /// Median LP pivots or interior-point iterations per solve.
+    pub iterations_median: Option<f64>,
+    /// Solves in which the paper's Step 4 (eq. 20) gave a negative coefficient and the correction
+    /// was needed (polar methods only).
+    pub step4_corrections: u64,
+    /// Solves behind `step4_corrections` and the accuracy columns.
+    pub solves: usize,
+    /// Answers that were errors other than infeasibility, or failed [`verify`] at [`VERIFY_TOL`].
+    pub failures: usize,
+}
+
+/// What the accuracy pass of one cell found (polar, every wrench of the set).
+#[derive(Debug, Clone, Default)]
+struct Tally {
+    excess: Vec<f64>,
+    infeasible: usize,
+    iterations: Vec<f64>,
+    step4: u64,
+    solves: usize,
+    failures: usize,
+}
+
+impl Tally {
+    fn add(&mut self, exact: Option<f64>, answer: Answer) {
+        self.solves += 1;
+        match answer {
+            Answer::Solved(d) => {
+                self.iterations
+                    .push((d.counters.pivots + d.counters.iterations) as f64);
+                if d.counters.step4_corrections > 0 {
+                    self.step4 += 1;
+                }
+                if let Some(e) = exact.filter(|e| *e > 0.0) {
+                    self.excess.push(d.s / e - 1.0);
+                }
+            }
+            Answer::Infeasible => {
+                if exact.is_some() {
+                    self.infeasible += 1;
+                    self.excess.push(f64::INFINITY);
+                }
+            }
+            Answer::Failed => self.failures += 1,
+        }
+    }
+}
+
+fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRow {
+    let model = set.model.with(1.0, 1.0).ok();
+    let l = cell.zip(model).map(|(c, m)| c.lin.edges_per_contact(&m));
+    let mut ml: Vec<usize> = set
+        .instances
+        .iter()
+        .map(|i| i.contacts.len() * l.unwrap_or(0))
+        .collect();
+    ml.sort_unstable();
+    SweepRow {
+        scenario: set.scenario.to_string(),
+        model: model_name(set.model).to_string(),
+        j: cell.map(|c| c.lin.j()),
+        k: cell.zip(model).map(|(c, m)| match c.lin.scheme() {
+            Scheme::Paper => c.lin.k_for(&m),
+            Scheme::GraspIt => c.lin.k(),
+        }),
+        linearization: match cell.map(|c| c.lin.scheme()) {
+            Some(Scheme::Paper) => "paper",
+            Some(Scheme::GraspIt) => "graspit",
+            None => "",
+        }
+        .to_string(),
+        label: cell.map_or("", |c| c.label).to_string(),
+        edges_per_contact: l,
+        primitive_wrenches: l.and(ml.get(ml.len() / 2).copied()),
+        method: method.name(),
+        accuracy_samples: tally.excess.len(),
+        excess_median: cell.and(stats::median(&tally.excess)),
+        excess_p95: cell.and(stats::quantile(&tally.excess, 0.95)),
+        excess_max: cell.and(stats::max(&tally.excess)),
+        infeasible: tally.infeasible,
+        time_median_ns: None,
+        timing_samples: 0,
+        iterations_median: stats::median(&tally.iterations),
+        step4_corrections: tally.step4,
+        solves: tally.solves,
+        failures: tally.failures,
+    }
+}
+
+/// The accuracy pass of one cell: the polar method (cold) on every wrench of the set.
+fn accuracy(set: &Set, exact: &Exact, cell: &Cell) -> Tally {
+    let mut tally = Tally::default();
+    for (inst, ex) in set.instances.iter().zip(&exact.s) {
+        let Ok(grasp) = Grasp::new(inst.contacts.clone(), cell.lin) else {
+            tally.failures += inst.wrenches.len();
+            tally.solves += inst.wrenches.len();
+            continue;
+        };
+        let mut polar = Polar::new(grasp).warm_start(false);
+        for (w, e) in inst.wrenches.iter().zip(ex) {
+            let a = polar.distribute_checked(&inst.contacts, w);
+            tally.add(*e, a);
+        }
+    }
+    tally
+}
+
+/// Times `method` on the timed wrenches of `set` (one grasp after another, alone on the
+/// machine); returns the tally of the first pass's answers and the samples.
+fn timed(
+    set: &Set,
+    exact: &Exact,
+    lin: Linearization,
+    method: Method,
+    budget: &Budget,
+) -> (Tally, Vec<f64>) {
+    let mut tally = Tally::default();
+    let mut samples = Vec::new();
+    for ((inst, ex), idx) in set.instances.iter().zip(&exact.s).zip(&set.timing) {
+        if idx.is_empty() {
+            continue;
+        }
+        let wrenches: Vec<Wrench> = idx.iter().map(|&i| inst.wrenches[i]).collect();
+        let Ok(mut m) = method.build(&inst.contacts, lin) else {
+            tally.failures += idx.len();
+            tally.solves += idx.len();
+            continue;
+        };
+        let got = measure(m.as_mut(), &wrenches, budget);
+        for ((r, w), &i) in got.first.into_iter().zip(&wrenches).zip(idx) {
+            tally.add(ex[i], judge(&inst.contacts, w, r));
+        }
+        samples.extend(got.samples_ns);
+    }
+    (tally, samples)
+}
+
+/// The whole sweep: the SOCP reference of every set (parallel), the accuracy pass of every cell
+/// (parallel over cells), then the timings (one at a time). Rows in the order sets, cells, methods.
+pub fn run(
+    config: &Config,
+    sets: &[Set],
+    methods: &[Method],
+    progress: &dyn Progress,
+) -> Vec<SweepRow> {
+    progress.stage("exact SOCP reference", sets.len() as u64);
+    let exacts: Vec<Exact> = sets
+        .iter()
+        .map(|s| {
+            let e = exact(s);
+            progress.tick();
+            e
+        })
+        .collect();
+    let tasks: Vec<(usize, Cell)> = sets
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| cells(config, s.model).into_iter().map(move |c| (i, c)))
+        .collect();
+    progress.stage("accuracy sweep (parallel)", tasks.len() as u64);
+    let tallies: Vec<Tally> = tasks
+        .par_iter()
+        .map(|(i, c)| {
+            let t = accuracy(&sets[*i], &exacts[*i], c);
+            progress.tick();
+            t
+        })
+        .collect();
+    let linearized: Vec<Method> = methods.iter().copied().filter(Method::linearized).collect();
+    let socp = methods.contains(&Method::Socp);
+    progress.stage(
+        "timing (single-threaded)",
+        (tasks.len() * linearized.len() + if socp { sets.len() } else { 0 }) as u64,
+    );
+    let mut rows = Vec::new();
+    for (si, set) in sets.iter().enumerate() {
+        for ((i, cell), tally) in tasks.iter().zip(&tallies).filter(|((i, _), _)| *i == si) {
+            let _ = i;
+            for &method in &linearized {
+                let (t, samples) = timed(set, &exacts[si], cell.lin, method, &config.budget);
+                let mut r = if method == Method::PolarCold {
+                    // Accuracy, iterations and Step 4 from every wrench of the set.
+                    row(set, Some(cell), method, tally)
+                } else {
+                    row(set, Some(cell), method, &t)
+                };
+                r.failures = r.failures.max(t.failures);
+                if !method.counts_iterations() {
+                    r.iterations_median = None;
+                }
+                r.time_median_ns = stats::median(&samples);
+                r.timing_samples = samples.len();
+                rows.push(r);
+                progress.tick();
+            }
+        }
+        if socp {
+            // Any linearization will do: the SOCP ignores it.
+            let lin = Linearization::new(3, 1);
+            if let Ok(lin) = lin {
+                let (t, samples) = timed(set, &exacts[si], lin, Method::Socp, &config.budget);
+                let mut r = row(set, None, Method::Socp, &t);
+                r.accuracy_samples = 0;
+                r.failures += exacts[si].failures;
+                r.time_median_ns = stats::median(&samples);
+                r.timing_samples = samples.len();
+                rows.push(r);
+            }
+            progress.tick();
+        }
+    }
+    rows
+}

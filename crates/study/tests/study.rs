@@ -1,0 +1,211 @@
+//! The study against independent references: the DIGEST's check value for the flask, inscription
+//! (linearized `s` >= exact `s`), refinement (a finer `J` is more accurate), and the row logic of
+//! the recommendation and the Pareto front on hand-made rows.
+
+use sfc_study::recommend::{pareto, recommend};
+use sfc_study::sweep::{self, SweepRow};
+use sfc_study::timing::Budget;
+use sfc_study::{Config, Method, Silent, sets};
+use std::time::Duration;
+
+fn tiny() -> Config {
+    Config {
+        j_values: vec![3, 4, 10, 24],
+        k_values: vec![1, 2],
+        flask_points: 11,
+        m_values: vec![4, 7],
+        grasps_per_shape_m: 1,
+        wrenches_per_grasp: 3,
+        timing_grasps: 1,
+        timing_flask_points: 3,
+        budget: Budget {
+            time: Duration::from_millis(1),
+            min_samples: 1,
+            max_samples: 3,
+        },
+        scaling_max_ml: 200,
+        scaling_wrenches: 4,
+        scaling_budget: Budget {
+            time: Duration::from_millis(1),
+            min_samples: 1,
+            max_samples: 3,
+        },
+    }
+}
+
+fn sweep_rows() -> Vec<SweepRow> {
+    let config = tiny();
+    let sets = sets::sets(&config);
+    sweep::run(
+        &config,
+        &sets,
+        &[Method::PolarCold, Method::L1lp("microlp"), Method::Socp],
+        &Silent,
+    )
+}
+
+#[test]
+fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
+    let rows = sweep_rows();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        assert_eq!(r.failures, 0, "{r:?}");
+        // The inscribed cones of different J are not nested, so a grasp that is force-closure
+        // at J = 3 may not be at J = 4: such wrenches count as infinite excess.
+        if r.infeasible > 0 {
+            assert_eq!(r.excess_max, Some(f64::INFINITY), "{r:?}");
+        }
+        if r.method != "socp" {
+            // Inscribed cones: never better than the exact optimum (up to the SOCP's 1e-10 and
+            // the polar LP's tolerance).
+            let min = r.excess_median.expect("compared");
+            assert!(min >= -1e-7, "{r:?}");
+            assert!(r.excess_max >= r.excess_p95 && r.excess_p95 >= r.excess_median);
+            assert!(r.time_median_ns.is_some_and(|t| t > 0.0), "{r:?}");
+        } else {
+            assert!(r.j.is_none() && r.excess_p95.is_none());
+        }
+    }
+    // Every set has the MuJoCo row, the elliptic ones GraspIt's too.
+    for model in ["point", "soft-linear", "soft-elliptic"] {
+        assert!(
+            rows.iter()
+                .any(|r| r.model == model && r.label == "mujoco-condim4")
+        );
+    }
+    assert!(rows.iter().any(|r| r.model == "soft-elliptic"
+        && r.label == "graspit"
+        && r.edges_per_contact == Some(20)));
+    // Refinement: at K = 1, the p95 excess falls from J = 3 to 10 to 24 in every set.
+    for scenario in ["flask", "random"] {
+        for model in ["point", "soft-linear", "soft-elliptic"] {
+            let p95 = |j: usize| {
+                rows.iter()
+                    .find(|r| {
+                        r.scenario == scenario
+                            && r.model == model
+                            && r.method == "polar"
+                            && r.linearization == "paper"
+                            && r.j == Some(j)
+                            && r.k == Some(1)
+                    })
+                    .and_then(|r| r.excess_p95)
+            };
+            if let (Some(a), Some(b), Some(c)) = (p95(3), p95(10), p95(24)) {
+                assert!(a > b && b > c, "{scenario} {model}: {a} {b} {c}");
+            } else {
+                assert!(
+                    scenario == "flask" && model == "point",
+                    "{scenario} {model} missing"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn flask_figure_matches_the_digest_check_value() {
+    let (rows, failures) = sfc_study::flask::run(&tiny());
+    assert_eq!(failures, 0);
+    let at0 = |method: &str| {
+        rows.iter()
+            .find(|r| r.t == 0.0 && r.model == "soft-linear" && r.method == method)
+            .map(|r| r.s)
+            .expect("t = 0 solved")
+    };
+    // DIGEST.md: about 15.693 N at t = 0, soft-linear, J = 10, K = 1.
+    assert!((at0("polar") - 15.693).abs() < 5e-4, "{}", at0("polar"));
+    let exact = at0("socp");
+    assert!(
+        exact < at0("polar") && exact > 0.99 * at0("polar"),
+        "{exact}"
+    );
+    // Three fingers per point and method, s the sum of the normal forces.
+    let polar0: Vec<_> = rows
+        .iter()
+        .filter(|r| r.t == 0.0 && r.model == "soft-linear" && r.method == "polar")
+        .collect();
+    assert_eq!(polar0.len(), 3);
+    let sum: f64 = polar0.iter().map(|r| r.f_n).sum();
+    assert!((sum - polar0[0].s).abs() < 1e-9 * sum);
+}
+
+fn row(j: usize, edges: usize, p95: f64, time: f64) -> SweepRow {
+    SweepRow {
+        scenario: "random".into(),
+        model: "point".into(),
+        j: Some(j),
+        k: Some(1),
+        linearization: "paper".into(),
+        label: String::new(),
+        edges_per_contact: Some(edges),
+        primitive_wrenches: Some(edges * 3),
+        method: "polar".into(),
+        accuracy_samples: 10,
+        excess_median: Some(p95 / 2.0),
+        excess_p95: Some(p95),
+        excess_max: Some(p95 * 2.0),
+        infeasible: 0,
+        time_median_ns: Some(time),
+        timing_samples: 3,
+        iterations_median: Some(3.0),
+        step4_corrections: 0,
+        solves: 10,
+        failures: 0,
+    }
+}
+
+#[test]
+fn recommendation_is_the_fewest_edges_within_tolerance() {
+    let rows = vec![
+        row(3, 3, 0.5, 100.0),
+        row(8, 8, 0.05, 300.0),
+        row(6, 6, 0.08, 900.0),
+        row(16, 16, 0.009, 500.0),
+        row(32, 32, 0.0005, 800.0),
+    ];
+    let rec = recommend(&rows);
+    assert_eq!(rec.len(), 3);
+    // 0.1: J = 6 (6 edges) beats J = 8 despite its time; 0.01: J = 16; 0.001: J = 32.
+    assert_eq!(rec[0].j, Some(6));
+    assert_eq!(rec[1].j, Some(16));
+    assert_eq!(rec[2].j, Some(32));
+    let none = recommend(&rows[..1]);
+    assert!(none.iter().all(|r| r.j.is_none() || r.tolerance >= 0.5));
+}
+
+#[test]
+fn pareto_front_keeps_only_undominated_cells() {
+    let rows = vec![
+        row(3, 3, 0.5, 100.0),
+        row(6, 6, 0.08, 900.0),
+        row(8, 8, 0.05, 300.0),
+        row(16, 16, 0.009, 500.0),
+    ];
+    let by_time = pareto(&rows, |r| r.time_median_ns);
+    // J = 6 is slower and less accurate than J = 8.
+    assert_eq!(by_time, vec![true, false, true, true]);
+    let by_edges = pareto(&rows, |r| r.edges_per_contact.map(|e| e as f64));
+    assert_eq!(by_edges, vec![true, true, true, true]);
+}
+
+#[test]
+fn scaling_fits_every_method_and_every_answer_verifies() {
+    let config = tiny();
+    let rows = sfc_study::scaling::run(&config, &[Method::PolarCold, Method::Socp], &Silent);
+    assert!(
+        rows.iter().all(|r| r.failures == 0 && r.ml <= 200),
+        "{rows:?}"
+    );
+    // m-series points at ml = 36, 72, 144: three points, so a slope with an interval.
+    let polar_m: Vec<_> = rows
+        .iter()
+        .filter(|r| r.method == "polar" && r.series == "m")
+        .collect();
+    assert_eq!(polar_m.len(), 3);
+    assert!(
+        polar_m
+            .iter()
+            .all(|r| r.slope.is_some() && r.slope_low <= r.slope)
+    );
+}

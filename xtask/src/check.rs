@@ -1,0 +1,126 @@
+//! `cargo xtask check-reports DIR`: every file `reproduce` writes is there and parses: each CSV
+//! has its fixed columns and rows of the right width whose numeric fields parse; each SVG is an
+//! SVG document and each PNG starts with the PNG signature; README.md is not empty.
+
+use std::path::Path;
+
+/// The numeric columns of each CSV (empty allowed: "does not apply").
+const FILES: &[(&str, &[&str], &[&str])] = &[
+    (
+        "sweep.csv",
+        sfc_report::csv::SWEEP_COLUMNS,
+        &[
+            "j",
+            "k",
+            "edges_per_contact",
+            "primitive_wrenches",
+            "excess_median",
+            "excess_p95",
+            "excess_max",
+            "time_median_ns",
+            "iterations_median",
+            "step4_corrections",
+        ],
+    ),
+    (
+        "scaling.csv",
+        sfc_report::csv::SCALING_COLUMNS,
+        &[
+            "m",
+            "l",
+            "ml",
+            "time_median_ns",
+            "slope",
+            "slope_low",
+            "slope_high",
+        ],
+    ),
+    (
+        "recommend.csv",
+        sfc_report::csv::RECOMMEND_COLUMNS,
+        &[
+            "tolerance",
+            "j",
+            "k",
+            "edges_per_contact",
+            "excess_p95",
+            "time_median_ns",
+        ],
+    ),
+    (
+        "flask-forces.csv",
+        sfc_report::csv::FLASK_COLUMNS,
+        &["t", "finger", "f_n", "f_o", "f_t", "f_s", "s"],
+    ),
+];
+
+const CHARTS: &[&str] = &[
+    "fig1-linearization",
+    "fig3-flask-forces",
+    "accuracy-vs-cost",
+    "scaling",
+];
+
+pub fn check(dir: &Path) -> Result<String, String> {
+    let mut summary = Vec::new();
+    for (name, columns, numeric) in FILES {
+        let path = dir.join(name);
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+        if header != *columns {
+            return Err(format!("{name}: header {header:?}, expected {columns:?}"));
+        }
+        let mut rows = 0;
+        for (i, line) in lines.enumerate() {
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() != header.len() {
+                return Err(format!(
+                    "{name}: row {}: {} fields, expected {}",
+                    i + 1,
+                    fields.len(),
+                    header.len()
+                ));
+            }
+            for (col, value) in header.iter().zip(&fields) {
+                if numeric.contains(col) && !value.is_empty() && value.parse::<f64>().is_err() {
+                    return Err(format!(
+                        "{name}: row {}: {col} = {value:?} is not a number",
+                        i + 1
+                    ));
+                }
+            }
+            rows += 1;
+        }
+        if rows == 0 {
+            return Err(format!("{name}: no rows"));
+        }
+        summary.push(format!("{name}: {rows} rows"));
+    }
+    for chart in CHARTS {
+        let svg = dir.join(format!("{chart}.svg"));
+        let text = std::fs::read_to_string(&svg).map_err(|e| format!("{}: {e}", svg.display()))?;
+        if !text.contains("<svg") || !text.trim_end().ends_with("</svg>") {
+            return Err(format!("{}: not an SVG document", svg.display()));
+        }
+        let png = dir.join(format!("{chart}.png"));
+        let bytes = std::fs::read(&png).map_err(|e| format!("{}: {e}", png.display()))?;
+        if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") || bytes.len() < 1000 {
+            return Err(format!("{}: not a PNG image", png.display()));
+        }
+        summary.push(format!(
+            "{chart}: svg {} B, png {} B",
+            text.len(),
+            bytes.len()
+        ));
+    }
+    let readme = dir.join("README.md");
+    let text =
+        std::fs::read_to_string(&readme).map_err(|e| format!("{}: {e}", readme.display()))?;
+    if text.trim().is_empty() {
+        return Err(format!("{}: empty", readme.display()));
+    }
+    summary.push(format!("README.md: {} lines", text.lines().count()));
+    Ok(summary.join("\n"))
+}

@@ -1,0 +1,464 @@
+//! reports/README.md: the findings in numbers, computed from the study's rows (never typed in),
+//! with the command that regenerates them, the machine and the versions.
+
+use sfc_study::Study;
+use sfc_study::recommend::pareto;
+use sfc_study::sweep::SweepRow;
+use std::fmt::Write as _;
+use std::time::Duration;
+
+fn pct(x: Option<f64>) -> String {
+    match x {
+        Some(v) if v.is_infinite() => "inf".to_string(),
+        Some(v) => format!("{:.3}%", v * 100.0),
+        None => "-".to_string(),
+    }
+}
+
+fn us(ns: Option<f64>) -> String {
+    match ns {
+        Some(v) if v < 1e4 => format!("{:.3} us", v / 1e3),
+        Some(v) if v < 1e7 => format!("{:.1} us", v / 1e3),
+        Some(v) => format!("{:.1} ms", v / 1e6),
+        None => "-".to_string(),
+    }
+}
+
+fn cell(r: &SweepRow) -> String {
+    match r.linearization.as_str() {
+        "graspit" => "GraspIt! rings".to_string(),
+        _ => format!(
+            "J = {}, K = {}",
+            r.j.map_or("-".into(), |v| v.to_string()),
+            r.k.map_or("-".into(), |v| v.to_string())
+        ),
+    }
+}
+
+fn command(out: &mut String, quick: bool) {
+    let features = if cfg!(feature = "highs") {
+        " --features highs"
+    } else {
+        ""
+    };
+    let q = if quick { " --quick" } else { "" };
+    let _ = writeln!(
+        out,
+        "```\ncargo run --release -p xtask{features} -- reproduce{q}\n```\n\n\
+         (`cargo xtask reproduce{q}` is the same without HiGHS, which needs cmake and libclang-dev.)\n"
+    );
+}
+
+fn run(cmd: &str, args: &[&str]) -> String {
+    std::process::Command::new(cmd)
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".to_string())
+}
+
+fn machine() -> String {
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let cpu = cpuinfo
+        .lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map_or("unknown CPU".to_string(), |s| s.trim().to_string());
+    let meminfo = std::fs::read_to_string("/proc/meminfo").unwrap_or_default();
+    let mem = meminfo
+        .lines()
+        .find(|l| l.starts_with("MemTotal"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|kb| kb.parse::<f64>().ok())
+        .map_or("unknown".to_string(), |kb| {
+            format!("{:.0} GiB", kb / 1024.0 / 1024.0)
+        });
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores available, {mem} memory")
+}
+
+fn lock_versions() -> Vec<(String, String)> {
+    let lock = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.lock");
+    let text = std::fs::read_to_string(lock).unwrap_or_default();
+    let wanted = [
+        "clarabel",
+        "microlp",
+        "highs",
+        "highs-sys",
+        "faer",
+        "nalgebra",
+        "plotters",
+        "rayon",
+    ];
+    let mut out = Vec::new();
+    let mut name = String::new();
+    for line in text.lines() {
+        if let Some(n) = line.strip_prefix("name = ") {
+            name = n.trim_matches('"').to_string();
+        } else if let Some(v) = line.strip_prefix("version = ")
+            && wanted.contains(&name.as_str())
+            && !out.iter().any(|(n, _)| n == &name)
+        {
+            out.push((name.clone(), v.trim_matches('"').to_string()));
+        }
+    }
+    out
+}
+
+/// The paper's example cell on the flask, per model.
+fn paper_cells(study: &Study) -> Vec<&SweepRow> {
+    study
+        .sweep
+        .iter()
+        .filter(|r| {
+            r.scenario == "flask"
+                && r.method == "polar"
+                && r.linearization == "paper"
+                && r.j == Some(10)
+                && r.k == Some(1)
+        })
+        .collect()
+}
+
+/// The headline table: every method on the paper's example (flask, soft-linear, J = 10, K = 1).
+pub fn headline(study: &Study) -> String {
+    let mut out = String::new();
+    let rows: Vec<&SweepRow> = study
+        .sweep
+        .iter()
+        .filter(|r| {
+            r.scenario == "flask"
+                && r.model == "soft-linear"
+                && ((r.j == Some(10) && r.k == Some(1) && r.linearization == "paper")
+                    || r.method == "socp")
+        })
+        .collect();
+    let polar = rows
+        .iter()
+        .find(|r| r.method == "polar")
+        .and_then(|r| r.time_median_ns);
+    let _ = writeln!(
+        out,
+        "| method (flask, soft-linear, J = 10, K = 1) | median time per solve | vs polar cold | median pivots / iterations | excess p95 | max |\n|---|---|---|---|---|---|"
+    );
+    for r in rows {
+        let ratio = match (r.time_median_ns, polar) {
+            (Some(t), Some(p)) if p > 0.0 => format!("{:.1}x", t / p),
+            _ => "-".to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.method,
+            us(r.time_median_ns),
+            ratio,
+            r.iterations_median
+                .map_or("-".into(), |v| format!("{v:.0}")),
+            if r.method == "socp" {
+                "(reference)".to_string()
+            } else {
+                pct(r.excess_p95)
+            },
+            if r.method == "socp" {
+                "".to_string()
+            } else {
+                pct(r.excess_max)
+            },
+        );
+    }
+    out
+}
+
+pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "# Reports: the swept-(J, K) study, the scaling study and the paper's figures\n\n\
+         Everything in this folder is written by one command, on the machine below; nothing here is \
+         typed by hand (this file included: its numbers are computed from the same rows as the CSV files).\n"
+    );
+    if quick {
+        let _ = writeln!(
+            o,
+            "**This is a `--quick` run** (a small grid for CI): the numbers show that the pipeline works, \
+             not what the full study finds.\n"
+        );
+    }
+    command(&mut o, quick);
+    let _ = writeln!(
+        o,
+        "- Generated: {} (git {}), the study took {:.0} s.\n- Machine: {}.\n- Toolchain: {}.\n- Solvers and libraries (Cargo.lock): {}.\n- Timing: in-process, single-threaded, one method at a time (the accuracy pass alone runs in parallel); medians. The machine is shared, so absolute times move between runs by 10-30%; ratios measured in one run are steadier.\n",
+        run("date", &["-u", "+%Y-%m-%d %H:%M UTC"]),
+        run("git", &["rev-parse", "--short", "HEAD"]),
+        elapsed.as_secs_f64(),
+        machine(),
+        run("rustc", &["--version"]),
+        lock_versions()
+            .iter()
+            .map(|(n, v)| format!("{n} {v}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    let _ = writeln!(
+        o,
+        "## Files\n\n\
+         | file | what |\n|---|---|\n\
+         | `sweep.csv` | one row per scenario, model, (J, K) cell and method: excess against the exact SOCP (median, p95, max), time, pivots/iterations, Step-4 corrections, Pareto flags |\n\
+         | `scaling.csv` | time per solve against ml for every method, varying m and l separately, with the fitted log-log slope and its 95% interval |\n\
+         | `recommend.csv` | the cheapest (J, K) per model whose p95 excess is within 0.1, 0.01, 0.001 |\n\
+         | `flask-forces.csv` | every finger's f_n, f_o, f_t, f_s along the flask trajectory, polar and SOCP |\n\
+         | `fig1-linearization.{{svg,png}}` | the paper's Fig. 1: S_l and S_e with their inscribed polytopes |\n\
+         | `fig3-flask-forces.{{svg,png}}` | the paper's Fig. 3: finger forces on the flask, polar solid, SOCP dashed |\n\
+         | `accuracy-vs-cost.{{svg,png}}` | p95 excess against time per solve and against edges per contact, Pareto fronts, MuJoCo and GraspIt! labelled |\n\
+         | `scaling.{{svg,png}}` | log-log time against ml per method, slopes in the legend |\n"
+    );
+
+    // 1. The paper's example.
+    let _ = writeln!(o, "## 1. The paper's J = 10, K = 1 on the flask\n");
+    let _ = writeln!(
+        o,
+        "Relative excess `s / s_exact - 1` of the linearized least `s` over the exact SOCP's, at every point of the trajectory:\n\n\
+         | model | edges per contact | points | excess median | p95 | max |\n|---|---|---|---|---|---|"
+    );
+    for r in paper_cells(study) {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.model,
+            r.edges_per_contact.unwrap_or(0),
+            r.accuracy_samples,
+            pct(r.excess_median),
+            pct(r.excess_p95),
+            pct(r.excess_max)
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nEvery method on the same example (flask trajectory, timed points):\n"
+    );
+    o.push_str(&headline(study));
+    o.push('\n');
+
+    // 2. Scaling.
+    let _ = writeln!(
+        o,
+        "## 2. Is the cost O(ml)? Fitted slopes of time per solve in ml\n\n\
+         `time ~ ml^slope`, least squares in log-log over each series, 95% interval from Student's t. \
+         A slope of 1 is linear cost.\n\n\
+         | method | slope, m varies (l = 12) | slope, l varies (m = 8) | ml range | time at the largest ml |\n|---|---|---|---|---|"
+    );
+    let mut methods: Vec<&str> = Vec::new();
+    for r in &study.scaling {
+        if !methods.contains(&r.method.as_str()) {
+            methods.push(&r.method);
+        }
+    }
+    for m in &methods {
+        let slope = |series: &str| {
+            study
+                .scaling
+                .iter()
+                .find(|r| r.method == *m && r.series == series)
+                .and_then(|r| r.slope.zip(r.slope_low).zip(r.slope_high))
+                .map_or("-".to_string(), |((s, lo), hi)| {
+                    format!("{s:.2} [{lo:.2}, {hi:.2}]")
+                })
+        };
+        let rows: Vec<_> = study.scaling.iter().filter(|r| r.method == *m).collect();
+        let lo = rows.iter().map(|r| r.ml).min().unwrap_or(0);
+        let big = rows
+            .iter()
+            .filter(|r| r.time_median_ns.is_some())
+            .max_by_key(|r| r.ml);
+        let failures: usize = rows.iter().map(|r| r.failures).sum();
+        let _ = writeln!(
+            o,
+            "| {m} | {} | {} | {lo} .. {} | {}{} |",
+            slope("m"),
+            slope("l"),
+            rows.iter().map(|r| r.ml).max().unwrap_or(0),
+            big.map_or("-".to_string(), |r| format!(
+                "{} (ml = {})",
+                us(r.time_median_ns),
+                r.ml
+            )),
+            if failures > 0 {
+                format!("; {failures} failed answers (points with failures are not fitted)")
+            } else {
+                String::new()
+            }
+        );
+    }
+    o.push('\n');
+
+    // 3. Step 4.
+    let _ = writeln!(
+        o,
+        "## 3. How often the paper's Step 4 needed the correction\n\n\
+         Solves of the polar method (all wrenches of every set, all J) in which eq. (20), \
+         `lambda_1 = -W_1^+ w_ext`, had a negative coefficient, so that the paper's forces would have \
+         left the cone and the correction (the LP's optimal basis) was used:\n\n\
+         | scenario | model | K | solves | corrections | rate |\n|---|---|---|---|---|---|"
+    );
+    let mut groups: Vec<(String, String, usize)> = Vec::new();
+    for r in study
+        .sweep
+        .iter()
+        .filter(|r| r.method == "polar" && r.linearization == "paper")
+    {
+        let key = (r.scenario.clone(), r.model.clone(), r.k.unwrap_or(0));
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    for (sc, model, k) in &groups {
+        let rows: Vec<_> = study
+            .sweep
+            .iter()
+            .filter(|r| {
+                r.method == "polar"
+                    && r.linearization == "paper"
+                    && &r.scenario == sc
+                    && &r.model == model
+                    && r.k == Some(*k)
+            })
+            .collect();
+        let solves: usize = rows.iter().map(|r| r.solves).sum();
+        let corr: u64 = rows.iter().map(|r| r.step4_corrections).sum();
+        let _ = writeln!(
+            o,
+            "| {sc} | {model} | {k} | {solves} | {corr} | {} |",
+            if solves > 0 {
+                format!("{:.2}%", 100.0 * corr as f64 / solves as f64)
+            } else {
+                "-".into()
+            }
+        );
+    }
+    o.push('\n');
+
+    // 4. MuJoCo and GraspIt against the Pareto front.
+    let _ = writeln!(
+        o,
+        "## 4. MuJoCo's and GraspIt!'s linearizations against the Pareto front\n\n\
+         Random families, polar method. A cell is on the front if no other cell is at most as costly \
+         and at most as inexact (p95 excess), and strictly better in one; cost by edges per contact \
+         (machine-independent) and by measured time. `dominated by` names the cell with the lowest \
+         p95 excess among those with at most as many edges.\n\n\
+         | linearization | model | edges | excess p95 | time | on front (edges) | on front (time) | dominated by |\n|---|---|---|---|---|---|---|---|"
+    );
+    let random: Vec<SweepRow> = study
+        .sweep
+        .iter()
+        .filter(|r| r.scenario == "random" && r.method == "polar")
+        .cloned()
+        .collect();
+    let by_edges = pareto(&random, |r| r.edges_per_contact.map(|e| e as f64));
+    let by_time = pareto(&random, |r| r.time_median_ns);
+    for (i, r) in random
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| !r.label.is_empty())
+    {
+        let better = random
+            .iter()
+            .filter(|b| {
+                b.model == r.model
+                    && b.edges_per_contact <= r.edges_per_contact
+                    && b.excess_p95.zip(r.excess_p95).is_some_and(|(x, y)| x < y)
+            })
+            .min_by(|a, b| {
+                a.excess_p95
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&b.excess_p95.unwrap_or(f64::INFINITY))
+            });
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            if r.label == "graspit" {
+                "GraspIt! (rings 1, 5, 8, 5, 1)"
+            } else {
+                "MuJoCo condim = 4 (J = 4, K = 1)"
+            },
+            r.model,
+            r.edges_per_contact.unwrap_or(0),
+            pct(r.excess_p95),
+            us(r.time_median_ns),
+            if by_edges[i] { "yes" } else { "no" },
+            if by_time[i] { "yes" } else { "no" },
+            better.map_or("-".to_string(), |b| format!(
+                "{} ({} edges, p95 {})",
+                cell(b),
+                b.edges_per_contact.unwrap_or(0),
+                pct(b.excess_p95)
+            )),
+        );
+    }
+    o.push('\n');
+
+    // 5. Recommendations.
+    let _ = writeln!(
+        o,
+        "## 5. Recommended (J, K) per tolerance\n\n\
+         The cheapest cell (fewest edges per contact, ties by time) whose p95 excess is within the \
+         tolerance (`recommend.csv`):\n\n\
+         | scenario | model | tolerance | (J, K) | edges | excess p95 | time (polar cold) |\n|---|---|---|---|---|---|---|"
+    );
+    for r in &study.recommend {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.scenario,
+            r.model,
+            r.tolerance,
+            match (r.j, r.k) {
+                (Some(j), Some(k)) if r.linearization == "graspit" =>
+                    format!("GraspIt! ({j}, {k})"),
+                (Some(j), Some(k)) => format!("({j}, {k})"),
+                _ => "none in the grid".to_string(),
+            },
+            r.edges_per_contact.map_or("-".into(), |e| e.to_string()),
+            pct(r.excess_p95),
+            us(r.time_median_ns)
+        );
+    }
+    o.push('\n');
+
+    // Checks.
+    let failures: usize = study.sweep.iter().map(|r| r.failures).sum();
+    let infeasible: usize = study.sweep.iter().map(|r| r.infeasible).sum();
+    let min_excess = study
+        .sweep
+        .iter()
+        .filter(|r| r.method == "polar")
+        .filter_map(|r| r.excess_median)
+        .fold(f64::INFINITY, f64::min);
+    let _ = writeln!(
+        o,
+        "## Checks\n\n\
+         - Every answer of every method was checked with `sfc_core::verify` (relative tolerance {:e}); \
+         answers that failed it or errors other than infeasibility: {failures} in the sweep, {} in the scaling study, {} on the flask figure.\n\
+         - Wrenches the exact cones balance and the linearized ones cannot (counted as infinite excess): {infeasible}.\n\
+         - Inscription: the smallest median excess of any cell is {:.3e} (the linearized cones are inside the exact ones, so the excess is >= 0 up to solver tolerance).\n",
+        sfc_study::sweep::VERIFY_TOL,
+        study.scaling.iter().map(|r| r.failures).sum::<usize>(),
+        study.flask_failures,
+        min_excess,
+    );
+    let _ = writeln!(
+        o,
+        "## What the numbers mean\n\n\
+         - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as DIGEST.md) in both soft models; \
+         random families per model (point, soft-linear, soft-elliptic) on a sphere, a cylinder and a box, seeded, \
+         kept only if force-closure with the coarsest cones (J = 3, K = 1); random wrenches (forces to 2 N, moments to 80 N mm).\n\
+         - Excess: `s / s_exact - 1` per wrench against the exact SOCP (clarabel, tolerance 1e-10) on the same wrench; the polar rows use every wrench of a set, the other methods the timed ones (`accuracy_samples`).\n\
+         - Time: median per solve, measured in-process around the solve only (set-up, which depends only on the grasp, is excluded for every method alike); \
+         fast solves are timed in chunks of about 50 us so the clock's cost is negligible. `polar` is cold (every wrench from the grasp's precomputed start vertices), \
+         `polar-warm` starts from the previous wrench's optimum.\n\
+         - `primitive_wrenches` is the median ml over a set's grasps (random families mix m = 3..20).\n\
+         - MuJoCo's pyramidal cone for condim = 4 has the edges of J = 4, K = 1 (`label = mujoco-condim4`); GraspIt!'s soft contact uses rings of 1, 5, 8, 5, 1 directions at 90, 45, 0, -45, -90 degrees on the ellipsoid (`label = graspit`, `j = 8, k = 2`, 20 edges).\n"
+    );
+    o
+}
