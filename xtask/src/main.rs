@@ -3,6 +3,8 @@
 //! - `reproduce [--quick] [--out DIR]`: runs the study (`sfc-study`), writes every CSV, chart and
 //!   `README.md` of reports/ (`sfc-report`), with a progress bar.
 //! - `check-reports DIR`: checks that every file `reproduce` writes is there and parses (CI).
+//! - `soak [--cases N] [--first S] [--backend B]`: seeded hard cases through polar and one l1lp
+//!   backend; reports every disagreement, fails if there is one.
 
 mod check;
 mod findings;
@@ -37,6 +39,18 @@ enum Task {
         /// The folder.
         dir: PathBuf,
     },
+    /// Seeded hard grasps and wrenches through polar and an l1lp backend; counts disagreements.
+    Soak {
+        /// Cases (grasps, each with 3 or 4 wrenches).
+        #[arg(long, default_value_t = 100_000)]
+        cases: u64,
+        /// The first seed.
+        #[arg(long, default_value_t = 0)]
+        first: u64,
+        /// The l1lp backend to compare with.
+        #[arg(long, default_value = "microlp")]
+        backend: String,
+    },
 }
 
 /// indicatif behind the study's progress trait.
@@ -47,16 +61,35 @@ struct Bar {
 
 impl sfc_study::Progress for Bar {
     fn stage(&self, name: &str, total: u64) {
-        self.bar.println(format!(
+        let line = format!(
             "[{:>6.1} s] {name}: {total} steps",
             self.started.elapsed().as_secs_f64()
-        ));
+        );
+        if self.bar.is_hidden() {
+            // Not a terminal (CI logs): indicatif draws nothing, so say the stage plainly.
+            eprintln!("{line}");
+        } else {
+            self.bar.println(line);
+        }
         self.bar.set_length(total);
         self.bar.set_position(0);
         self.bar.set_message(name.to_string());
     }
     fn tick(&self) {
         self.bar.inc(1);
+    }
+}
+
+fn bar() -> Bar {
+    let bar = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg:32} [{elapsed_precise}] {wide_bar} {pos}/{len} (eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    Bar {
+        bar,
+        started: Instant::now(),
     }
 }
 
@@ -80,6 +113,39 @@ fn main() -> ExitCode {
                     eprintln!("xtask reproduce: {e}");
                     ExitCode::FAILURE
                 }
+            }
+        }
+        Task::Soak {
+            cases,
+            first,
+            backend,
+        } => {
+            let progress = bar();
+            let started = Instant::now();
+            let r = sfc_study::soak::run(first, cases, &backend, &progress);
+            progress.bar.finish_and_clear();
+            println!(
+                "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
+                 {} optimal and equal (relative {:e}), {} infeasible for both, {} disagreements",
+                first + cases,
+                r.cases,
+                r.wrenches,
+                started.elapsed().as_secs_f64(),
+                r.optimal,
+                sfc_study::soak::SOAK_TOL,
+                r.infeasible,
+                r.disagreements.len()
+            );
+            for d in r.disagreements.iter().take(50) {
+                println!(
+                    "  seed {} ({:?}) wrench {}: {}",
+                    d.seed, d.family, d.wrench, d.detail
+                );
+            }
+            if r.disagreements.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
             }
         }
         Task::CheckReports { dir } => match check::check(&dir) {
@@ -108,12 +174,7 @@ fn update_headline(table: &str) -> Result<PathBuf, String> {
     if b < a {
         return Err(format!("{}: headline markers out of order", path.display()));
     }
-    let new = format!(
-        "{}{}\n{table}{}",
-        &text[..a],
-        HEADLINE.0,
-        &text[b..]
-    );
+    let new = format!("{}{}\n{table}{}", &text[..a], HEADLINE.0, &text[b..]);
     std::fs::write(&path, new).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
 }

@@ -8,6 +8,12 @@ use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wren
 /// of the model: they only upset microlp's scaling.
 const DROP: f64 = 1e-13;
 
+/// microlp's answers are refined until the equality rows hold to this (relative to the
+/// right-hand side, which is unit norm) ...
+const REFINE_TOL: f64 = 1e-12;
+/// ... and refused (the next formulation is tried) if they cannot be brought within this.
+const ACCEPT_TOL: f64 = 1e-7;
+
 /// `min 1^T lambda, W lambda = -w_ext, lambda >= 0` on microlp. The reduced rows and their sparse
 /// form are built once per grasp; each wrench builds only the microlp model (microlp cannot change
 /// a right-hand side in place). When microlp's simplex fails on a degenerate model, its dual LP
@@ -19,6 +25,10 @@ pub struct MicroLp {
     reduced: Reduced,
     /// Per reduced row: the `(column, coefficient)` pairs kept.
     sparse_rows: Vec<Vec<(usize, f64)>>,
+    /// The columns given to microlp: one of each set of identical columns (a duplicated contact
+    /// repeats all its columns, which only makes the simplex degenerate). The others get
+    /// `lambda = 0`, which loses nothing: twins are interchangeable.
+    unique: Vec<usize>,
 }
 
 impl MicroLp {
@@ -37,15 +47,68 @@ impl MicroLp {
                     .collect()
             })
             .collect();
+        let mut seen = std::collections::HashSet::new();
+        let unique = (0..grasp.len())
+            .filter(|&j| {
+                let key: Vec<u64> = reduced.rows.iter().map(|r| r[j].to_bits()).collect();
+                seen.insert(key)
+            })
+            .collect();
         MicroLp {
             grasp,
             reduced,
             sparse_rows,
+            unique,
         }
     }
 }
 
 impl MicroLp {
+    /// The residual `|rows lambda - rhs|` (rhs has unit norm).
+    fn residual(&self, rhs: &[f64], lambda: &[f64]) -> Vec<f64> {
+        self.reduced
+            .rows
+            .iter()
+            .zip(rhs)
+            .map(|(row, b)| row.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>() - b)
+            .collect()
+    }
+
+    /// Iterative refinement on the support of `lambda`: microlp's slightly negative values
+    /// (within its tolerance) are clamped to zero first, then at most three least-squares steps
+    /// on the columns with `lambda_j > 0` (negative results clamped again) solve the equality
+    /// rows to round-off without moving to another vertex, so `s` changes by the residual's order
+    /// only. Returns the final relative residual.
+    fn refine(&self, rhs: &[f64], lambda: &mut [f64]) -> f64 {
+        let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for l in lambda.iter_mut() {
+            *l = l.max(0.0);
+        }
+        let mut r = self.residual(rhs, lambda);
+        for _ in 0..3 {
+            if norm(&r) <= REFINE_TOL {
+                break;
+            }
+            let support: Vec<usize> = (0..lambda.len()).filter(|&j| lambda[j] > 0.0).collect();
+            if support.is_empty() {
+                break;
+            }
+            let k = self.reduced.rows.len();
+            let a = nalgebra::DMatrix::from_fn(k, support.len(), |i, c| {
+                self.reduced.rows[i][support[c]]
+            });
+            let b = nalgebra::DVector::from_iterator(k, r.iter().map(|x| -x));
+            let Ok(delta) = a.svd(true, true).solve(&b, 1e-14) else {
+                break;
+            };
+            for (c, &j) in support.iter().enumerate() {
+                lambda[j] = (lambda[j] + delta[c]).max(0.0);
+            }
+            r = self.residual(rhs, lambda);
+        }
+        norm(&r)
+    }
+
     /// The 1-norm LP with unit-norm right-hand side `rhs`, variables added in `order`:
     /// `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
     fn one_norm(&self, rhs: &[f64], order: &[usize]) -> Result<Option<Vec<f64>>, microlp::Error> {
@@ -78,7 +141,7 @@ impl MicroLp {
             .iter()
             .map(|b| p.add_var(*b, (f64::NEG_INFINITY, f64::INFINITY)))
             .collect();
-        for j in 0..self.grasp.len() {
+        for &j in &self.unique {
             let col: Vec<_> = self
                 .reduced
                 .rows
@@ -123,7 +186,6 @@ impl Distributor for MicroLp {
             return Err(DistributeError::NonFiniteWrench);
         }
         let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
-        let n = self.grasp.len();
         if rhs.norm == 0.0 {
             return Ok(Distribution {
                 s: 0.0,
@@ -134,14 +196,25 @@ impl Distributor for MicroLp {
         // microlp's simplex fails on some degenerate models. Then the columns in reverse order
         // (which pivot differently), then its dual, LP (24) in six free variables, which decides
         // infeasibility (unbounded) when the 1-norm LP cannot.
-        let forward: Vec<usize> = (0..n).collect();
-        let reverse: Vec<usize> = (0..n).rev().collect();
+        let forward: Vec<usize> = self.unique.clone();
+        let reverse: Vec<usize> = self.unique.iter().rev().copied().collect();
         let mut errors = Vec::new();
         let mut lambda = None;
         for order in [&forward, &reverse] {
             match self.one_norm(&rhs.values, order) {
-                Ok(l) => {
-                    lambda = Some(l);
+                Ok(Some(mut l)) => {
+                    // microlp's tolerances are absolute; on columns that span many decades its
+                    // vertex can miss the rows by 1e-5 (found by the robustness proptest, seed
+                    // 775055338). Refine on the support; refuse what stays inaccurate.
+                    let r = self.refine(&rhs.values, &mut l);
+                    if r <= ACCEPT_TOL {
+                        lambda = Some(Some(l));
+                        break;
+                    }
+                    errors.push(format!("inaccurate vertex (residual {r:e})"));
+                }
+                Ok(None) => {
+                    lambda = Some(None);
                     break;
                 }
                 Err(microlp::Error::Infeasible) => return Err(DistributeError::Infeasible),

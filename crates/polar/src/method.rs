@@ -146,6 +146,60 @@ impl Polar {
     }
 }
 
+/// Step 4's coefficients are refined when the equality rows miss `c` by more than this
+/// (relative to `|c|` plus the size of the terms): the product-form `B^-1` and the Gram matrix of
+/// eq. (20) lose accuracy when `W_1` is ill-conditioned (coincident contacts, friction over many
+/// decades: found by the robustness proptest, seed 295061857, `s` off by 7e-7).
+const REFINE_TOL: f64 = 1e-13;
+
+impl Polar {
+    /// Iterative refinement of `self.lambda` on its support: least-squares corrections from a
+    /// fresh SVD of the support's columns (at most two), negative results clamped to zero; kept
+    /// only if the residual falls. Cheap when not needed: one residual, six dot products.
+    fn refine(&mut self, c: &V6) {
+        let residual = |lambda: &[(usize, f64)], lp: &PolarLp| -> (V6, f64) {
+            let mut r = *c;
+            let mut size = c.iter().map(|x| x.abs()).sum::<f64>();
+            for &(j, l) in lambda {
+                let col = lp.column(j);
+                for i in 0..6 {
+                    r[i] -= l * col[i];
+                    size += (l * col[i]).abs();
+                }
+            }
+            (
+                r,
+                r.iter().map(|x| x.abs()).sum::<f64>() / size.max(f64::MIN_POSITIVE),
+            )
+        };
+        let (mut r, mut rel) = residual(&self.lambda, &self.lp);
+        for _ in 0..2 {
+            if rel <= REFINE_TOL || self.lambda.is_empty() {
+                return;
+            }
+            let cols: Vec<usize> = self.lambda.iter().map(|&(j, _)| j).collect();
+            let a = nalgebra::DMatrix::from_fn(6, cols.len(), |i, k| self.lp.column(cols[k])[i]);
+            let b = nalgebra::DVector::from_column_slice(&r);
+            let Ok(delta) = a.svd(true, true).solve(&b, 1e-15) else {
+                return;
+            };
+            let trial: Vec<(usize, f64)> = self
+                .lambda
+                .iter()
+                .zip(delta.iter())
+                .map(|(&(j, l), d)| (j, (l + d).max(0.0)))
+                .collect();
+            let (r2, rel2) = residual(&trial, &self.lp);
+            if rel2 >= rel {
+                return;
+            }
+            self.lambda = trial;
+            r = r2;
+            rel = rel2;
+        }
+    }
+}
+
 impl Distributor for Polar {
     fn name(&self) -> &str {
         &self.name
@@ -177,6 +231,9 @@ impl Distributor for Polar {
         // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative).
         let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
         let corrected = self.step4_lambda(&scaled);
+        if self.step4 == Step4::Corrected || !corrected {
+            self.refine(&scaled);
+        }
         // Step 5: forces by eq. (11); s by eq. (17).
         let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());
         let s = forces.iter().map(|f| f[0]).sum();

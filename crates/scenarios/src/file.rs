@@ -134,6 +134,26 @@ fn model_of(i: usize, c: &ContactFile) -> Result<Model, ScenarioError> {
     built.map_err(|e| ScenarioError::invalid(at(field_of(&e)), e.to_string()))
 }
 
+/// The largest magnitude of any number in a scenario file. Beyond it squares and products of
+/// positions and wrenches (the grasp matrix, norms, the LP's scaling) could overflow to infinity,
+/// so such a file is refused with the field named rather than answered with a number that means
+/// nothing. Real grasps sit many orders of magnitude inside (mm and N).
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+fn in_range(path: impl Fn() -> String, values: &[f64]) -> Result<(), ScenarioError> {
+    for v in values {
+        if !v.is_finite() || v.abs() > MAX_MAGNITUDE {
+            return Err(ScenarioError::invalid(
+                path(),
+                format!(
+                    "{v:e} is outside the accepted range (finite, magnitude at most {MAX_MAGNITUDE:e})"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// Parses and validates a scenario file. Unknown fields are errors; every error names the
     /// field, with the contact or wrench index.
@@ -155,6 +175,13 @@ impl Scenario {
             .iter()
             .enumerate()
             .map(|(i, c)| {
+                in_range(|| format!("contacts[{i}].position"), &c.position)?;
+                in_range(|| format!("contacts[{i}].normal"), &c.normal)?;
+                if let Some(t) = &c.tangent {
+                    in_range(|| format!("contacts[{i}].tangent"), t)?;
+                }
+                in_range(|| format!("contacts[{i}].mu"), c.mu.as_slice())?;
+                in_range(|| format!("contacts[{i}].mu_s"), c.mu_s.as_slice())?;
                 let model = model_of(i, c)?;
                 Contact::new(
                     Vec3::from(c.position),
@@ -167,8 +194,16 @@ impl Scenario {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        for (k, w) in file.wrenches.iter().enumerate() {
+            for (c, x) in w.iter().enumerate() {
+                in_range(|| format!("wrenches[{k}][{c}]"), &[*x])?;
+            }
+        }
         let wrenches = file.wrenches.iter().map(|w| Wrench::from(*w)).collect();
         if let Some(times) = &file.times {
+            for (k, t) in times.iter().enumerate() {
+                in_range(|| format!("times[{k}]"), &[*t])?;
+            }
             if times.len() != file.wrenches.len() {
                 return Err(ScenarioError::invalid(
                     "times",

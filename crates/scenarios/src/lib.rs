@@ -12,7 +12,8 @@
 mod file;
 pub mod flask;
 pub mod generate;
+pub mod hard;
 pub mod scaling;
 pub mod suite;
 
-pub use file::{Scenario, ScenarioError};
+pub use file::{MAX_MAGNITUDE, Scenario, ScenarioError};

@@ -17,6 +17,7 @@ pub mod methods;
 pub mod recommend;
 pub mod scaling;
 pub mod sets;
+pub mod soak;
 pub mod stats;
 pub mod sweep;
 pub mod timing;

@@ -1,7 +1,8 @@
 //! In-process timing of one method on one grasp: the study's only clock.
 //!
 //! Every solve of the first pass is timed alone (its answer is kept, for accuracy and for
-//! [`verify`](sfc_core::verify)); then, while the budget lasts, the wrenches are solved again in
+//! [`verify`](sfc_core::verify)); a slow method's first pass stops early once the budget is spent
+//! and it has `min_samples` samples. Then, while the budget lasts, the wrenches are solved again in
 //! chunks long enough (about [`CHUNK_NS`]) that the clock's own cost is negligible, each chunk
 //! giving one sample `chunk time / solves`. The very first solve of a method is a warm-up and
 //! is not a sample. Single-threaded: the caller runs timings one at a time, never in parallel.
@@ -28,7 +29,8 @@ pub struct Budget {
 /// What one timing run returns.
 #[derive(Debug, Clone)]
 pub struct Measured {
-    /// The first pass's answers, one per wrench, in order.
+    /// The first pass's answers, in the order of the wrenches: all of them, or fewer for a method
+    /// so slow that the budget ran out first.
     pub first: Vec<Result<Distribution, DistributeError>>,
     /// Time per solve (ns), one entry per sample.
     pub samples_ns: Vec<f64>,
@@ -47,6 +49,9 @@ pub fn measure(method: &mut dyn Distributor, wrenches: &[Wrench], budget: &Budge
             samples_ns.push(dt);
         }
         first.push(r);
+        if samples_ns.len() >= budget.min_samples && start.elapsed() >= budget.time {
+            break;
+        }
     }
     if wrenches.is_empty() {
         return Measured { first, samples_ns };

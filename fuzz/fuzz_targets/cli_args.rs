@@ -1,0 +1,39 @@
+//! The `sfc` command line on arbitrary arguments (NUL-separated words of the input; the part
+//! after the first 0xFF byte is standard input): never a panic, exit status 0, 1 or 2, one line
+//! on stderr on failure, and JSON on stdout on success, with no NaN or infinity in it.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let (args, stdin) = match data.iter().position(|&b| b == 0xff) {
+        Some(i) => (&data[..i], &data[i + 1..]),
+        None => (data, &[][..]),
+    };
+    let Ok(args) = std::str::from_utf8(args) else {
+        return;
+    };
+    let words: Vec<&str> = args.split('\0').filter(|w| !w.is_empty()).collect();
+    // Sizes that are valid but only cost time and memory (a 10^7-point flask, 10^6 edges).
+    if words.iter().any(|w| {
+        w.trim_start_matches('-')
+            .parse::<f64>()
+            .is_ok_and(|x| x.abs() > 2000.0)
+    }) {
+        return;
+    }
+    let mut input = stdin;
+    let out = sfc_cli::run(std::iter::once("sfc").chain(words.iter().copied()), &mut input);
+    assert!(out.code <= 2, "exit {}", out.code);
+    if out.code == 0 {
+        assert!(out.stderr.is_empty());
+        // JSON, or clap's --help / --version text.
+        if out.stdout.starts_with('{') {
+            serde_json::from_str::<serde_json::Value>(&out.stdout).expect("stdout is JSON");
+        }
+        assert!(!out.stdout.contains("NaN"));
+    } else {
+        assert!(out.stdout.is_empty());
+        assert_eq!(out.stderr.lines().count(), 1, "{}", out.stderr);
+    }
+});
