@@ -77,7 +77,10 @@ pub struct Settings {
     pub slack_tol: f64,
     /// A multiplier counts as nonnegative if `lambda_a >= -multiplier_tol * sum |lambda|`.
     pub multiplier_tol: f64,
-    /// Step 3: `w_j` lies on `H` if `1 - w_j^T u_b <= face_tol * max(1, max_j |w_j| |u_b|)`.
+    /// Step 3: `w_j` lies on `H` if `1 - w_j^T u_b <= max(face_tol, 1e-13 max_j |w_j| |u_b|)`:
+    /// `face_tol` of the right-hand side 1, widened only to the round-off of `w_j^T u_b`. (Scaling
+    /// `face_tol` itself by `|w| |u_b|` let columns 1e-4 below `H` into the face when `|u_b|` was
+    /// large, and `s` grew by as much: robustness proptest, seed 992212942.)
     pub face_tol: f64,
 }
 
@@ -273,6 +276,10 @@ pub struct PolarLp {
     updates: u32,
     face: Vec<usize>,
     face_valid: bool,
+    /// `max_j w_j^T u - 1` over all columns, computed with the face (Step 3's pass).
+    violation: f64,
+    /// Solves whose walk ended at an infeasible `u` and were repaired by the primal simplex.
+    repairs: u64,
     /// Ratio-test buffers (step and pivot per column), reused between passes.
     steps: Vec<f64>,
     pivots_buf: Vec<f64>,
@@ -333,6 +340,8 @@ impl PolarLp {
             updates: 0,
             face: Vec::new(),
             face_valid: false,
+            violation: 0.0,
+            repairs: 0,
             steps: Vec::new(),
             pivots_buf: Vec::new(),
             pivots: 0,
@@ -365,6 +374,11 @@ impl PolarLp {
     /// The row scaling: `c_scaled = scale .* c`.
     pub fn scale(&self) -> &V6 {
         &self.scale
+    }
+
+    /// The largest norm of a scaled column, `max_j |w_j|`.
+    pub fn column_norm_max(&self) -> f64 {
+        self.wmax
     }
 
     /// Grasp-only work for fast cold solves: the optimal vertices of (24) for the twelve
@@ -1004,14 +1018,53 @@ impl PolarLp {
         self.face_valid = false;
     }
 
+    /// Step 3's tolerance: `max(face_tol, 1e-13 max_j |w_j| |u|)`.
+    pub fn face_tolerance(&self) -> f64 {
+        self.settings
+            .face_tol
+            .max(1e-13 * self.wmax * norm(&self.u))
+    }
+
+    /// The tolerance of the optimality check [`PolarLp::violation`]: 1e-9 of the constraints'
+    /// right-hand side 1, widened only to the round-off of `w_j^T u` (1e-13 `max_j |w_j| |u|`).
+    /// Tighter than the face tolerance, which may be loose when `|u|` is large.
+    pub fn violation_tolerance(&self) -> f64 {
+        1e-9_f64.max(1e-13 * self.wmax * norm(&self.u))
+    }
+
+    /// How far the current `u` leaves `Q*`: `max_j w_j^T u - 1` (computed with [`PolarLp::face`]).
+    /// Positive beyond [`PolarLp::violation_tolerance`] means the vertex is not optimal: the walk let
+    /// `u` pass a constraint whose pivot fell below `pivot_tol` (columns over many decades).
+    pub fn violation(&mut self) -> f64 {
+        self.face();
+        self.violation
+    }
+
+    /// Solves whose walk ended outside `Q*` and were repaired ([`PolarLp::repair`]).
+    pub fn repairs(&self) -> u64 {
+        self.repairs
+    }
+
+    /// Re-solves `c` from scratch with the primal simplex on the 1-norm LP, whose reduced-cost
+    /// test sees every violated constraint (it prices `1 - w_j^T u` for all `j`, with no pivot
+    /// threshold). `Ok(true)` if it ends optimal with `u` inside `Q*`.
+    pub fn repair(&mut self, c_unscaled: &V6) -> Result<bool, LpError> {
+        let c: V6 = std::array::from_fn(|i| c_unscaled[i] * self.scale[i]);
+        self.repairs += 1;
+        self.reset();
+        let outcome = self.primal_cold(&c)?;
+        Ok(outcome == Some(Outcome::Optimal) && self.violation() <= self.violation_tolerance())
+    }
+
     /// Step 3: the columns on the supporting hyperplane `H = {w : u_b^T w = 1}`, i.e. with
     /// `1 - w_j^T u_b` within [`Settings::face_tol`] of zero. Cached until `u_b` moves.
     pub fn face(&mut self) -> &[usize] {
         if !self.face_valid {
-            let tol = self.settings.face_tol * (self.wmax * norm(&self.u)).max(1.0);
+            let tol = self.face_tolerance();
             let u = self.u;
             let [r0, r1, r2, r3, r4, r5] = &self.rows;
             self.face.clear();
+            let mut worst = f64::NEG_INFINITY;
             for j in 0..r0.len() {
                 let b = r0[j] * u[0]
                     + r1[j] * u[1]
@@ -1019,10 +1072,12 @@ impl PolarLp {
                     + r3[j] * u[3]
                     + r4[j] * u[4]
                     + r5[j] * u[5];
+                worst = worst.max(b);
                 if 1.0 - b <= tol {
                     self.face.push(j);
                 }
             }
+            self.violation = worst - 1.0;
             self.face_valid = true;
         }
         &self.face

@@ -1,7 +1,7 @@
 //! The paper's algorithm (section 3.3), steps 1-5, as a [`Distributor`].
 
 use crate::lp::{LpError, Outcome, PolarLp, Settings, SettingsError, V6};
-use nalgebra::{Matrix6, Vector6};
+
 use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
 
 /// What Step 4 does when more than the active set lies on `H`.
@@ -117,22 +117,17 @@ impl Polar {
         }
         let face = self.lp.face().to_vec();
         // Eq. (20) in the scaled rows (the solution set of W_1 lambda = c, hence its least-norm
-        // point, does not change under row scaling): lambda_1 = W_1^T (W_1 W_1^T)^+ c.
-        let mut gram = Matrix6::<f64>::zeros();
-        for &j in &face {
-            let w = Vector6::from(self.lp.column(j));
-            gram += w * w.transpose();
-        }
-        let svd = gram.svd(true, true);
+        // point, does not change under row scaling): lambda_1 = W_1^+ c, by an SVD of W_1 itself.
+        // (Through the Gram matrix W_1 W_1^T the condition number is squared, and grasps whose
+        // spin friction dwarfs their size lost the force rows: robustness soak, seed 179.)
+        let w1 = nalgebra::DMatrix::from_fn(6, face.len(), |i, k| self.lp.column(face[k])[i]);
+        let svd = w1.svd(true, true);
         let smax = svd.singular_values.max();
-        let z = svd
-            .pseudo_inverse(1e-13 * smax)
-            .map(|p| p * Vector6::from(*c))
-            .unwrap_or_else(|_| Vector6::zeros());
-        let pinv: Vec<(usize, f64)> = face
-            .iter()
-            .map(|&j| (j, Vector6::from(self.lp.column(j)).dot(&z)))
-            .collect();
+        let b = nalgebra::DVector::from_column_slice(c);
+        let sol = svd
+            .solve(&b, 1e-14 * smax)
+            .unwrap_or_else(|_| nalgebra::DVector::zeros(face.len()));
+        let pinv: Vec<(usize, f64)> = face.iter().zip(sol.iter()).map(|(&j, &l)| (j, l)).collect();
         let total: f64 = pinv.iter().map(|(_, l)| l.abs()).sum();
         let negative = pinv.iter().any(|(_, l)| *l < -1e-9 * total);
         match (negative, self.step4) {
@@ -147,41 +142,48 @@ impl Polar {
 }
 
 /// Step 4's coefficients are refined when the equality rows miss `c` by more than this
-/// (relative to `|c|` plus the size of the terms): the product-form `B^-1` and the Gram matrix of
-/// eq. (20) lose accuracy when `W_1` is ill-conditioned (coincident contacts, friction over many
-/// decades: found by the robustness proptest, seed 295061857, `s` off by 7e-7).
+/// (relative to `|c|` plus the size of the terms): the product-form `B^-1` loses accuracy when
+/// `W_1` is ill-conditioned (coincident contacts, friction over many decades: found by the
+/// robustness proptest, seed 295061857, `s` off by 7e-7).
 const REFINE_TOL: f64 = 1e-13;
+
+/// After refinement the rows must hold to this (same measure), or the answer is not returned:
+/// a `Failed` status, never forces that do not balance the wrench.
+const RESIDUAL_TOL: f64 = 1e-7;
+
+/// `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_j |lambda_j w_j|_1)` and the residual vector.
+fn residual(c: &V6, lambda: &[(usize, f64)], lp: &PolarLp) -> (V6, f64) {
+    let mut r = *c;
+    let mut size = c.iter().map(|x| x.abs()).sum::<f64>();
+    for &(j, l) in lambda {
+        let col = lp.column(j);
+        for i in 0..6 {
+            r[i] -= l * col[i];
+            size += (l * col[i]).abs();
+        }
+    }
+    (
+        r,
+        r.iter().map(|x| x.abs()).sum::<f64>() / size.max(f64::MIN_POSITIVE),
+    )
+}
 
 impl Polar {
     /// Iterative refinement of `self.lambda` on its support: least-squares corrections from a
     /// fresh SVD of the support's columns (at most two), negative results clamped to zero; kept
     /// only if the residual falls. Cheap when not needed: one residual, six dot products.
-    fn refine(&mut self, c: &V6) {
-        let residual = |lambda: &[(usize, f64)], lp: &PolarLp| -> (V6, f64) {
-            let mut r = *c;
-            let mut size = c.iter().map(|x| x.abs()).sum::<f64>();
-            for &(j, l) in lambda {
-                let col = lp.column(j);
-                for i in 0..6 {
-                    r[i] -= l * col[i];
-                    size += (l * col[i]).abs();
-                }
-            }
-            (
-                r,
-                r.iter().map(|x| x.abs()).sum::<f64>() / size.max(f64::MIN_POSITIVE),
-            )
-        };
-        let (mut r, mut rel) = residual(&self.lambda, &self.lp);
+    /// Returns the final relative residual.
+    fn refine(&mut self, c: &V6) -> f64 {
+        let (mut r, mut rel) = residual(c, &self.lambda, &self.lp);
         for _ in 0..2 {
             if rel <= REFINE_TOL || self.lambda.is_empty() {
-                return;
+                break;
             }
             let cols: Vec<usize> = self.lambda.iter().map(|&(j, _)| j).collect();
             let a = nalgebra::DMatrix::from_fn(6, cols.len(), |i, k| self.lp.column(cols[k])[i]);
             let b = nalgebra::DVector::from_column_slice(&r);
             let Ok(delta) = a.svd(true, true).solve(&b, 1e-15) else {
-                return;
+                break;
             };
             let trial: Vec<(usize, f64)> = self
                 .lambda
@@ -189,13 +191,21 @@ impl Polar {
                 .zip(delta.iter())
                 .map(|(&(j, l), d)| (j, (l + d).max(0.0)))
                 .collect();
-            let (r2, rel2) = residual(&trial, &self.lp);
+            let (r2, rel2) = residual(c, &trial, &self.lp);
             if rel2 >= rel {
-                return;
+                break;
             }
             self.lambda = trial;
             r = r2;
             rel = rel2;
+        }
+        rel
+    }
+
+    fn failed(&self, detail: String) -> DistributeError {
+        DistributeError::Failed {
+            method: self.name.clone(),
+            detail,
         }
     }
 }
@@ -219,20 +229,48 @@ impl Distributor for Polar {
                 method: self.name.clone(),
                 detail: e.to_string(),
             },
-            LpError::Dependent => DistributeError::Failed {
-                method: self.name.clone(),
-                detail: e.to_string(),
-            },
+            LpError::Dependent => self.failed(e.to_string()),
         })?;
-        if outcome == Outcome::Unbounded {
-            return Err(DistributeError::Infeasible);
+        // Optimality check on Step 3's pass: u_b must lie in Q* (22). A walk that ends outside
+        // it, or reports "unbounded", may have passed a constraint whose pivot was below its
+        // tolerance (columns over many decades); the primal simplex, which prices every
+        // constraint, decides: it repairs the vertex, or confirms "cannot be balanced".
+        let inside =
+            outcome == Outcome::Optimal && self.lp.violation() <= self.lp.violation_tolerance();
+        if !inside {
+            let repaired = self
+                .lp
+                .repair(&c)
+                .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
+            if !repaired {
+                if outcome == Outcome::Unbounded {
+                    return Err(DistributeError::Infeasible);
+                }
+                let by = self.lp.violation();
+                return Err(self.failed(format!(
+                    "the optimal vertex leaves Q* by {by:e} and the primal simplex could not repair it"
+                )));
+            }
         }
         let pivots = self.lp.pivots();
-        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative).
+        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative), refined.
         let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
         let corrected = self.step4_lambda(&scaled);
         if self.step4 == Step4::Corrected || !corrected {
-            self.refine(&scaled);
+            let rel = self.refine(&scaled);
+            if rel > RESIDUAL_TOL {
+                return Err(self.failed(format!(
+                    "Step 4 balances the wrench only to {rel:e} (relative)"
+                )));
+            }
+        }
+        // The same amplification guard as the general solvers (sfc_core::RowSpace::believable):
+        // forces 1e8 times the wrench are round-off of nearly dependent columns, not an answer.
+        let cnorm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let s_scaled: f64 = self.lambda.iter().map(|(_, l)| l).sum();
+        if cnorm > 0.0 && s_scaled / cnorm * self.lp.column_norm_max() > sfc_core::MAX_AMPLIFICATION
+        {
+            return Err(DistributeError::Infeasible);
         }
         // Step 5: forces by eq. (11); s by eq. (17).
         let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());

@@ -69,12 +69,10 @@ fn rescaled(contacts: &[Contact], c: f64) -> Vec<Contact> {
 proptest! {
     #![proptest_config(config())]
 
-    // Known defect, kept visible (`cargo test -- --ignored` runs it): on extreme cases the polar
-    // LP can stop at a vertex whose u violates a constraint whose pivot fell below `pivot_tol`
-    // (seed 992212942: coincident contacts, mu down to 2e-3, s 1.2e-4 above the LP optimum that
-    // clarabel and microlp agree on). Issue 7 stays open until this passes in CI.
+    // Regression seeds found by this test: 775055338 (microlp's vertex missed the rows by 1e-4:
+    // refined, else `Failed`), 295061857 (polar's Step 4 lost digits: refined), 992212942
+    // (polar's face took columns 1e-4 below H when |u| was large: s 1.2e-4 high).
     #[test]
-    #[ignore = "polar LP suboptimal on extreme cases (seed 992212942); issue 7"]
     fn methods_agree_on_hard_cases(seed in 0u64..1_000_000_000) {
         let case = hard::case(seed).expect("hard cases are valid");
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid grasp");
@@ -138,6 +136,36 @@ proptest! {
             match s_of(&scaled, &wu, unit.distribute(&wu)) {
                 Ok(Some(su)) => prop_assert!(close(su, s, 1e-7), "{:?} wrench {i}: s in the new unit {su:e}, was {s:e}", case.family),
                 other => prop_assert!(false, "{:?} wrench {i}: new unit: {other:?}", case.family),
+            }
+        }
+    }
+}
+
+/// The seeds the proptest and the soak found, each once more by name (regression tests): the
+/// proptest's 775055338, 295061857, 992212942 (above); the soak's 179, 1329, 3139 (exact rings of
+/// tiny fingers with large spin friction: eq. (20) through the Gram matrix lost the force rows,
+/// residual 6e-4; now by an SVD of W_1).
+#[test]
+fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
+    for seed in [775_055_338u64, 295_061_857, 992_212_942, 179, 1329, 3139] {
+        let case = hard::case(seed).expect("valid");
+        let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
+        let mut polar = Polar::new(g.clone());
+        let mut lp = Clarabel::new(g.clone()).expect("builds");
+        let mut simplex = MicroLp::new(g);
+        for w in &case.wrenches {
+            let p = s_of(&case.contacts, w, polar.distribute(w)).expect("polar answers");
+            let l = s_of(&case.contacts, w, lp.distribute(w)).expect("clarabel answers");
+            match (p, l) {
+                (Some(a), Some(b)) => assert!(close(a, b, TOL), "seed {seed}: {a:e} {b:e}"),
+                (None, None) => {}
+                other => panic!("seed {seed}: {other:?}"),
+            }
+            match (simplex.distribute(w), p) {
+                (Ok(d), Some(a)) => assert!(close(d.s, a, TOL), "seed {seed}: microlp {:e}", d.s),
+                (Err(DistributeError::Failed { .. }), _)
+                | (Err(DistributeError::Infeasible), None) => {}
+                other => panic!("seed {seed}: microlp {other:?}"),
             }
         }
     }
