@@ -29,6 +29,8 @@ pub struct Polar {
     name: String,
     /// Step 4's coefficients `(column, lambda)` of the last solve.
     lambda: Vec<(usize, f64)>,
+    /// Per-contact sums of the residual check (reused).
+    sums: Vec<(usize, V6)>,
 }
 
 impl Polar {
@@ -61,6 +63,7 @@ impl Polar {
             warm: true,
             name: "polar".to_string(),
             lambda: Vec::with_capacity(6),
+            sums: Vec::with_capacity(6),
         })
     }
 
@@ -151,17 +154,39 @@ const REFINE_TOL: f64 = 1e-13;
 /// a `Failed` status, never forces that do not balance the wrench.
 const RESIDUAL_TOL: f64 = 1e-7;
 
-/// `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_j |lambda_j w_j|_1)` and the residual vector.
-fn residual(c: &V6, lambda: &[(usize, f64)], lp: &PolarLp) -> (V6, f64) {
+/// `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_i |sum_{j of contact i} lambda_j w_j|_1)` and the
+/// residual vector: the terms are summed per contact, as `verify` weighs them, so that edges of
+/// one contact that cancel (a friction coefficient of 6e8: found by the fuzzer) do not make the
+/// residual look small. `sums` is a reused buffer.
+fn residual(
+    c: &V6,
+    lambda: &[(usize, f64)],
+    lp: &PolarLp,
+    grasp: &Grasp,
+    sums: &mut Vec<(usize, V6)>,
+) -> (V6, f64) {
     let mut r = *c;
-    let mut size = c.iter().map(|x| x.abs()).sum::<f64>();
+    sums.clear();
     for &(j, l) in lambda {
         let col = lp.column(j);
+        let (contact, _) = grasp.edge_of(j);
+        let slot = match sums.iter().position(|(i, _)| *i == contact) {
+            Some(p) => p,
+            None => {
+                sums.push((contact, [0.0; 6]));
+                sums.len() - 1
+            }
+        };
         for i in 0..6 {
             r[i] -= l * col[i];
-            size += (l * col[i]).abs();
+            sums[slot].1[i] += l * col[i];
         }
     }
+    let size = c.iter().map(|x| x.abs()).sum::<f64>()
+        + sums
+            .iter()
+            .map(|(_, w)| w.iter().map(|x| x.abs()).sum::<f64>())
+            .sum::<f64>();
     (
         r,
         r.iter().map(|x| x.abs()).sum::<f64>() / size.max(f64::MIN_POSITIVE),
@@ -174,7 +199,7 @@ impl Polar {
     /// only if the residual falls. Cheap when not needed: one residual, six dot products.
     /// Returns the final relative residual.
     fn refine(&mut self, c: &V6) -> f64 {
-        let (mut r, mut rel) = residual(c, &self.lambda, &self.lp);
+        let (mut r, mut rel) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
         for _ in 0..2 {
             if rel <= REFINE_TOL || self.lambda.is_empty() {
                 break;
@@ -191,7 +216,7 @@ impl Polar {
                 .zip(delta.iter())
                 .map(|(&(j, l), d)| (j, (l + d).max(0.0)))
                 .collect();
-            let (r2, rel2) = residual(c, &trial, &self.lp);
+            let (r2, rel2) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
             if rel2 >= rel {
                 break;
             }

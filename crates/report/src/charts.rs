@@ -492,9 +492,15 @@ impl Chart for AccuracyVsCost<'_> {
                     "graspit" => "GraspIt! ellipsoid (20 edges)".to_string(),
                     other => other.to_string(),
                 };
+                // Labels of cells that fall together are stacked, not overprinted.
+                let dy = match r.model.as_str() {
+                    "point" => -18,
+                    "soft-linear" => 4,
+                    _ => -36,
+                };
                 chart.draw_series([EmptyElement::at((x, y))
                     + Cross::new((0, 0), 7, BLACK.stroke_width(2))
-                    + Text::new(name, (8, -18), (FONT, 14).into_font().color(&BLACK))])?;
+                    + Text::new(name, (8, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
                 chart

@@ -170,3 +170,30 @@ fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
         }
     }
 }
+
+/// Regression test named after the fuzzer's crash `crash-00c9e4074712feb3da29a7d06f131ce7e5383dfd`
+/// (scenario_loader, 9 minutes in): a friction coefficient of 5.8e8 made opposite edges of one
+/// contact cancel, the residual check summed them edge by edge, and polar returned forces off
+/// equilibrium by 44%. Every answer must now verify, or be a typed error.
+#[test]
+fn fuzz_crash_00c9e407_huge_mu_balances_or_refuses() {
+    let text = include_str!("fuzz-crash-00c9e407.json");
+    let s = sfc_scenarios::Scenario::from_json(text).expect("the crash input is a valid scenario");
+    let g = Grasp::new(
+        s.contacts.clone(),
+        sfc_core::Linearization::new(4, 1).expect("valid"),
+    )
+    .expect("valid grasp");
+    let mut polar = Polar::new(g);
+    for w in &s.wrenches {
+        match polar.distribute(w) {
+            Ok(d) => assert!(
+                verify(&s.contacts, w, &d, Tolerance::uniform(TOL)).is_ok(),
+                "{:?}",
+                verify(&s.contacts, w, &d, Tolerance::uniform(TOL))
+            ),
+            Err(DistributeError::Infeasible | DistributeError::Failed { .. }) => {}
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
