@@ -4,54 +4,24 @@
 
 use std::path::Path;
 
-/// The numeric columns of each CSV (empty allowed: "does not apply").
-const FILES: &[(&str, &[&str], &[&str])] = &[
-    (
-        "sweep.csv",
-        sfc_report::csv::SWEEP_COLUMNS,
-        &[
-            "j",
-            "k",
-            "edges_per_contact",
-            "primitive_wrenches",
-            "excess_median",
-            "excess_p95",
-            "excess_max",
-            "time_median_ns",
-            "iterations_median",
-            "step4_corrections",
-        ],
-    ),
-    (
-        "scaling.csv",
-        sfc_report::csv::SCALING_COLUMNS,
-        &[
-            "m",
-            "l",
-            "ml",
-            "time_median_ns",
-            "slope",
-            "slope_low",
-            "slope_high",
-        ],
-    ),
-    (
-        "recommend.csv",
-        sfc_report::csv::RECOMMEND_COLUMNS,
-        &[
-            "tolerance",
-            "j",
-            "k",
-            "edges_per_contact",
-            "excess_p95",
-            "time_median_ns",
-        ],
-    ),
-    (
-        "flask-forces.csv",
-        sfc_report::csv::FLASK_COLUMNS,
-        &["t", "finger", "f_n", "f_o", "f_t", "f_s", "s"],
-    ),
+/// Each CSV and its fixed columns.
+const FILES: &[(&str, &[&str])] = &[
+    ("sweep.csv", sfc_report::csv::SWEEP_COLUMNS),
+    ("scaling.csv", sfc_report::csv::SCALING_COLUMNS),
+    ("recommend.csv", sfc_report::csv::RECOMMEND_COLUMNS),
+    ("flask-forces.csv", sfc_report::csv::FLASK_COLUMNS),
+];
+
+/// The columns that hold words; every other column must be a number (or empty: "does not apply").
+const TEXT_COLUMNS: &[&str] = &[
+    "scenario",
+    "model",
+    "method",
+    "linearization",
+    "label",
+    "series",
+    "pareto_time",
+    "pareto_edges",
 ];
 
 const CHARTS: &[&str] = &[
@@ -63,7 +33,7 @@ const CHARTS: &[&str] = &[
 
 pub fn check(dir: &Path) -> Result<String, String> {
     let mut summary = Vec::new();
-    for (name, columns, numeric) in FILES {
+    for (name, columns) in FILES {
         let path = dir.join(name);
         let text =
             std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -84,7 +54,8 @@ pub fn check(dir: &Path) -> Result<String, String> {
                 ));
             }
             for (col, value) in header.iter().zip(&fields) {
-                if numeric.contains(col) && !value.is_empty() && value.parse::<f64>().is_err() {
+                if !TEXT_COLUMNS.contains(col) && !value.is_empty() && value.parse::<f64>().is_err()
+                {
                     return Err(format!(
                         "{name}: row {}: {col} = {value:?} is not a number",
                         i + 1

@@ -47,6 +47,21 @@ pub fn write(chart: &impl Chart, dir: &Path) -> Result<Vec<PathBuf>, ReportError
 
 const FONT: &str = "sans-serif";
 
+/// Every chart's legend: a light box with a thin border at `position`, text of `size` px.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    size: u32,
+) -> DrawResult<DB> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font((FONT, size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .draw()
+}
+
 /// Colours that stay apart in print (the Tableau 10 set).
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -246,13 +261,7 @@ impl Chart for Fig1 {
                 Text::new("f_t / (mu f_n) [1]", p3(1.6, -0.2, -1.2), label.clone()),
                 Text::new("f_s / (mu_s f_n) [1]", p3(-1.3, 1.3, 1.3), label.clone()),
             ])?;
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font((FONT, 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight, 15)?;
         }
         Ok(())
     }
@@ -351,13 +360,7 @@ impl Chart for Fig3<'_> {
                 }
             }
             if idx == 0 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FONT, 13))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK.mix(0.4))
-                    .draw()?;
+                legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
             }
         }
         Ok(())
@@ -503,13 +506,7 @@ impl Chart for AccuracyVsCost<'_> {
                     + Text::new(name, (8, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FONT, 14))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK.mix(0.4))
-                    .draw()?;
+                legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
             }
         }
         Ok(())
@@ -588,13 +585,7 @@ impl Chart for Scaling<'_> {
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font((FONT, 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
         }
         Ok(())
     }
