@@ -126,13 +126,17 @@ fn main() -> ExitCode {
             progress.bar.finish_and_clear();
             println!(
                 "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
-                 {} optimal and equal (relative {:e}), {} infeasible for both, {} disagreements",
+                 {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
+                 kappa up to {:.1e}), {} infeasible for both, {} disagreements",
                 first + cases,
                 r.cases,
                 r.wrenches,
                 started.elapsed().as_secs_f64(),
                 r.optimal,
                 sfc_study::soak::SOAK_TOL,
+                sfc_study::soak::FEASIBILITY,
+                r.conditioned,
+                r.kappa_max,
                 r.infeasible,
                 r.disagreements.len()
             );

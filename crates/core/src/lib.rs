@@ -10,6 +10,7 @@ mod distribution;
 mod error;
 mod grasp;
 mod linearization;
+mod nnls;
 mod rowspace;
 mod verify;
 
@@ -18,5 +19,6 @@ pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wre
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};
 pub use linearization::{Linearization, MAX_EDGES_PER_CONTACT, Scheme};
+pub use nnls::{CONE_TOL, Nnls, nnls};
 pub use rowspace::{MAX_AMPLIFICATION, ReducedRhs, RowSpace};
 pub use verify::{Report, Tolerance, VerifyError, verify};

@@ -1,10 +1,8 @@
 //! The equality rows `W lambda = -w_ext` made well posed for a general solver, once per grasp.
 
 use crate::Wrench;
-use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 
-/// Eigenvalues of `W W^T` below this squared fraction of the largest are rank deficiency
-/// (singular values of `W` below 1e-10 of the largest).
+/// Singular values of the scaled `W` below this fraction of the largest are rank deficiency.
 const RANK_TOL: f64 = 1e-10;
 /// A wrench whose component outside the row space exceeds this fraction of its norm cannot be
 /// balanced.
@@ -43,17 +41,39 @@ impl RowSpace {
             1.0
         };
         let scale = [1.0, 1.0, 1.0, inv, inv, inv];
-        let mut gram = Matrix6::<f64>::zeros();
-        let mut colmax = 0.0_f64;
-        for w in columns {
-            let v = Vector6::from_fn(|r, _| w[r] * scale[r]);
-            gram += v * v.transpose();
-            colmax = colmax.max(v.norm());
-        }
-        let eig = SymmetricEigen::new(gram);
-        let lmax = eig.eigenvalues.max().max(0.0);
-        let kept: Vec<usize> = (0..6)
-            .filter(|&i| eig.eigenvalues[i] > RANK_TOL * RANK_TOL * lmax)
+        let scaled: Vec<f64> = columns
+            .into_iter()
+            .flat_map(|w| (0..6).map(move |r| w[r] * scale[r]))
+            .collect();
+        let n = scaled.len() / 6;
+        let colmax = scaled
+            .chunks_exact(6)
+            .map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .fold(0.0_f64, f64::max);
+        // The SVD of D W itself, not the eigenvalues of D W W^T D: those are accurate only to
+        // 1e-16 of the largest, so a direction with singular value 1e-9 of the largest (a
+        // coincident grasp's spin moments, mu_s = 1e-3 mm at 4e3 mm) read as rank deficiency and
+        // its wrenches as "cannot be balanced" (robustness soak, seed 3132).
+        // Of the tall (D W)^T, whose right singular vectors are the left ones of D W: nalgebra's
+        // U of the 6 x n matrix itself mixed a direction of singular value 1 with one of 1e-17
+        // by 0.04 (six frictionless fingers on a sphere).
+        let (sv, u) = if n == 0 {
+            (
+                nalgebra::DVector::zeros(6),
+                nalgebra::DMatrix::identity(6, 6),
+            )
+        } else {
+            let wt = nalgebra::DMatrix::from_row_slice(n, 6, &scaled);
+            let svd = wt.svd(false, true);
+            let u = match svd.v_t {
+                Some(vt) => vt.transpose(),
+                None => nalgebra::DMatrix::identity(6, svd.singular_values.len()),
+            };
+            (svd.singular_values, u)
+        };
+        let smax = sv.max().max(0.0);
+        let kept: Vec<usize> = (0..sv.len())
+            .filter(|&i| smax > 0.0 && sv[i] > RANK_TOL * smax)
             .collect();
         // Full rank: the scaled rows themselves (a rotation would make them dense for nothing).
         let basis = if kept.len() == 6 {
@@ -62,7 +82,7 @@ impl RowSpace {
                 .collect()
         } else {
             kept.iter()
-                .map(|&i| std::array::from_fn(|r| eig.eigenvectors[(r, i)]))
+                .map(|&i| std::array::from_fn(|r| u[(r, i)]))
                 .collect()
         };
         RowSpace {
@@ -112,6 +132,23 @@ impl RowSpace {
         (outside <= RANGE_TOL).then_some(ReducedRhs { values, norm: cn })
     }
 
+    /// `w_ext` with its component outside the row space removed (the same rule as
+    /// [`RowSpace::rhs`], for a method that works on all six rows): `None` if that component
+    /// exceeds the tolerance, so the wrench cannot be balanced; `w_ext` itself at full rank.
+    pub fn project(&self, w_ext: &Wrench) -> Option<Wrench> {
+        if self.rank() == 6 {
+            return Some(*w_ext);
+        }
+        let r = self.rhs(w_ext)?;
+        let mut out = Wrench::zeros();
+        for (b, v) in self.basis.iter().zip(&r.values) {
+            for i in 0..6 {
+                out[i] -= b[i] * v * r.norm / self.scale[i];
+            }
+        }
+        Some(out)
+    }
+
     /// Whether an optimum `s_unit` of the normalized problem is believable (see
     /// [`MAX_AMPLIFICATION`]).
     pub fn believable(&self, s_unit: f64) -> bool {
@@ -138,6 +175,60 @@ mod tests {
             .rhs(&Wrench::new(3.0, 4.0, 0.0, 0.0, 0.0, 0.0))
             .expect("in the span");
         assert!((r.norm - 5.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn six_frictionless_fingers_on_a_sphere_have_rank_3_and_balance_forces() {
+        // Moments p x n of round-off size only (p = -40 n): a square 6 x 6 W whose SVD's U, taken
+        // from W itself, mixed a force direction with a round-off one by 0.04 and refused a pure
+        // force (polar's against_lp, random case seed 120).
+        let normals = [
+            [
+                0.5758877576911318,
+                -0.38043686177280694,
+                -0.7236166697540478,
+            ],
+            [0.6001077834920345, 0.5443286780337101, 0.5861543640222693],
+            [
+                0.9355111368931641,
+                -0.16930426291917128,
+                -0.31008866362099685,
+            ],
+            [
+                0.12390311681315937,
+                -0.8914858427945556,
+                0.43577632994561055,
+            ],
+            [0.9202565792638299, 0.2985252798750175, 0.25300293594576534],
+            [
+                -0.11874800122666726,
+                0.9892110744777748,
+                0.08579255407783191,
+            ],
+        ];
+        let cols: Vec<[f64; 6]> = normals
+            .iter()
+            .map(|n| {
+                let p = n.map(|x| -40.0 * x);
+                [
+                    n[0],
+                    n[1],
+                    n[2],
+                    p[1] * n[2] - p[2] * n[1],
+                    p[2] * n[0] - p[0] * n[2],
+                    p[0] * n[1] - p[1] * n[0],
+                ]
+            })
+            .collect();
+        let rs = RowSpace::new(cols.iter(), 40.0);
+        assert_eq!(rs.rank(), 3);
+        let w = Wrench::new(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let p = rs.project(&w).expect("a force is in the span");
+        assert!((p - w).norm() < 1e-14, "{p:?}");
+        assert!(
+            rs.project(&Wrench::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0))
+                .is_none()
+        );
     }
 
     #[test]

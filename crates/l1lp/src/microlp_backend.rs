@@ -1,18 +1,12 @@
 //! The 1-norm LP on microlp, a pure-Rust simplex.
 
-use crate::reduce::Reduced;
+use crate::reduce::{ACCEPT_TOL, Reduced};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
 
 /// Round-off entries of the reduced rows (below this fraction of the row's largest) are left out
 /// of the model: they only upset microlp's scaling.
 const DROP: f64 = 1e-13;
-
-/// microlp's answers are refined until the equality rows hold to this (relative to the
-/// right-hand side, which is unit norm) ...
-const REFINE_TOL: f64 = 1e-12;
-/// ... and refused (the next formulation is tried) if they cannot be brought within this.
-const ACCEPT_TOL: f64 = 1e-7;
 
 /// `min 1^T lambda, W lambda = -w_ext, lambda >= 0` on microlp. The reduced rows and their sparse
 /// form are built once per grasp; each wrench builds only the microlp model (microlp cannot change
@@ -64,51 +58,6 @@ impl MicroLp {
 }
 
 impl MicroLp {
-    /// The residual `|rows lambda - rhs|` (rhs has unit norm).
-    fn residual(&self, rhs: &[f64], lambda: &[f64]) -> Vec<f64> {
-        self.reduced
-            .rows
-            .iter()
-            .zip(rhs)
-            .map(|(row, b)| row.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>() - b)
-            .collect()
-    }
-
-    /// Iterative refinement on the support of `lambda`: microlp's slightly negative values
-    /// (within its tolerance) are clamped to zero first, then at most three least-squares steps
-    /// on the columns with `lambda_j > 0` (negative results clamped again) solve the equality
-    /// rows to round-off without moving to another vertex, so `s` changes by the residual's order
-    /// only. Returns the final relative residual.
-    fn refine(&self, rhs: &[f64], lambda: &mut [f64]) -> f64 {
-        let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for l in lambda.iter_mut() {
-            *l = l.max(0.0);
-        }
-        let mut r = self.residual(rhs, lambda);
-        for _ in 0..3 {
-            if norm(&r) <= REFINE_TOL {
-                break;
-            }
-            let support: Vec<usize> = (0..lambda.len()).filter(|&j| lambda[j] > 0.0).collect();
-            if support.is_empty() {
-                break;
-            }
-            let k = self.reduced.rows.len();
-            let a = nalgebra::DMatrix::from_fn(k, support.len(), |i, c| {
-                self.reduced.rows[i][support[c]]
-            });
-            let b = nalgebra::DVector::from_iterator(k, r.iter().map(|x| -x));
-            let Ok(delta) = a.svd(true, true).solve(&b, 1e-14) else {
-                break;
-            };
-            for (c, &j) in support.iter().enumerate() {
-                lambda[j] = (lambda[j] + delta[c]).max(0.0);
-            }
-            r = self.residual(rhs, lambda);
-        }
-        norm(&r)
-    }
-
     /// The 1-norm LP with unit-norm right-hand side `rhs`, variables added in `order`:
     /// `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
     fn one_norm(&self, rhs: &[f64], order: &[usize]) -> Result<Option<Vec<f64>>, microlp::Error> {
@@ -206,7 +155,7 @@ impl Distributor for MicroLp {
                     // microlp's tolerances are absolute; on columns that span many decades its
                     // vertex can miss the rows by 1e-5 (found by the robustness proptest, seed
                     // 775055338). Refine on the support; refuse what stays inaccurate.
-                    let r = self.refine(&rhs.values, &mut l);
+                    let r = self.reduced.refine(&rhs.values, &mut l);
                     if r <= ACCEPT_TOL {
                         lambda = Some(Some(l));
                         break;

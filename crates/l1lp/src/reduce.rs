@@ -2,6 +2,12 @@
 
 use sfc_core::{Grasp, ReducedRhs, RowSpace, Wrench};
 
+/// A backend's answer is refined until the equality rows hold to this (relative to the
+/// right-hand side, which is unit norm) ...
+pub const REFINE_TOL: f64 = 1e-12;
+/// ... and refused if they cannot be brought within this.
+pub const ACCEPT_TOL: f64 = 1e-7;
+
 /// The equality constraints `W lambda = -w_ext` of one grasp in the reduced rows of
 /// [`RowSpace`] (moment rows scaled by the characteristic length, rotated onto the row space
 /// when `W` has rank below 6), built once per grasp.
@@ -34,5 +40,77 @@ impl Reduced {
     /// See [`RowSpace::believable`].
     pub fn believable(&self, s_unit: f64) -> bool {
         self.space.believable(s_unit)
+    }
+
+    /// The residual `rows lambda - rhs` (rhs has unit norm).
+    fn residual(&self, rhs: &[f64], lambda: &[f64]) -> Vec<f64> {
+        self.rows
+            .iter()
+            .zip(rhs)
+            .map(|(row, b)| row.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>() - b)
+            .collect()
+    }
+
+    /// Iterative refinement on the support of `lambda` (any backend's vertex): slightly negative
+    /// values (within the solver's tolerance) are clamped to zero first, then at most three
+    /// least-squares steps on the columns with `lambda_j > 0` (negative results clamped again)
+    /// solve the equality rows to round-off without moving to another vertex, so `s` changes by
+    /// the residual's order only. Returns the final residual (relative to the unit `rhs`).
+    pub fn refine(&self, rhs: &[f64], lambda: &mut [f64]) -> f64 {
+        let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for l in lambda.iter_mut() {
+            *l = l.max(0.0);
+        }
+        let mut r = self.residual(rhs, lambda);
+        for _ in 0..3 {
+            if norm(&r) <= REFINE_TOL {
+                break;
+            }
+            let support: Vec<usize> = (0..lambda.len()).filter(|&j| lambda[j] > 0.0).collect();
+            if support.is_empty() {
+                break;
+            }
+            let k = self.rows.len();
+            let a = nalgebra::DMatrix::from_fn(k, support.len(), |i, c| self.rows[i][support[c]]);
+            let b = nalgebra::DVector::from_iterator(k, r.iter().map(|x| -x));
+            let Ok(delta) = a.svd(true, true).solve(&b, 1e-14) else {
+                break;
+            };
+            for (c, &j) in support.iter().enumerate() {
+                lambda[j] = (lambda[j] + delta[c]).max(0.0);
+            }
+            r = self.residual(rhs, lambda);
+        }
+        norm(&r)
+    }
+
+    /// `lambda` read off a face: nonnegative least squares on the columns `face` (those whose
+    /// reduced cost a backend reports as zero), every other column zero. On the optimal face any
+    /// nonnegative solution is optimal (`sfc_core::nnls`). Returns `lambda` and the residual
+    /// (relative to the unit `rhs`).
+    #[cfg_attr(not(feature = "highs"), allow(dead_code))]
+    pub fn on_face(&self, rhs: &[f64], face: &[usize]) -> (Vec<f64>, f64) {
+        let cols: Vec<Vec<f64>> = face
+            .iter()
+            .map(|&j| self.rows.iter().map(|row| row[j]).collect())
+            .collect();
+        let sol = sfc_core::nnls(&cols, rhs);
+        let mut lambda = vec![0.0; self.rows.first().map_or(0, Vec::len)];
+        for (&j, x) in face.iter().zip(sol.x) {
+            lambda[j] = x;
+        }
+        let r = self.residual(rhs, &lambda);
+        let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        (lambda, norm)
+    }
+
+    /// `|a_j|`, the norm of column `j` in the reduced rows.
+    #[cfg_attr(not(feature = "highs"), allow(dead_code))]
+    pub fn column_norm(&self, j: usize) -> f64 {
+        self.rows
+            .iter()
+            .map(|row| row[j] * row[j])
+            .sum::<f64>()
+            .sqrt()
     }
 }

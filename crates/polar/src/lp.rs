@@ -286,6 +286,8 @@ pub struct PolarLp {
     pivots: u64,
     passes: u64,
     fallbacks: u64,
+    /// Whether the last [`PolarLp::primal_cold`] ended phase 1 with the artificials carrying `c`.
+    phase1_infeasible: bool,
     /// Vertices of `Q*` computed once per grasp ([`PolarLp::prepare_starts`]); a cold solve
     /// starts at the one with the best objective.
     starts: Vec<Start>,
@@ -347,6 +349,7 @@ impl PolarLp {
             pivots: 0,
             passes: 0,
             fallbacks: 0,
+            phase1_infeasible: false,
             starts: Vec::new(),
         })
     }
@@ -608,7 +611,8 @@ impl PolarLp {
             self.binv[i][i] = signs[i];
         }
         let cabs: f64 = c.iter().map(|x| x.abs()).sum();
-        let rc_tol = 1e-9;
+        let rc_tol: f64 = 1e-9;
+        self.phase1_infeasible = false;
         let mut phase = 1;
         let mut degenerate = 0u32;
         let mut updates = 0u32;
@@ -641,13 +645,16 @@ impl PolarLp {
                 }
             }
             let real_cost = if phase == 1 { 0.0 } else { 1.0 };
-            let threshold = real_cost + rc_tol;
+            // Reduced costs below round-off of w_j^T v are zero; basic columns never enter (with
+            // |v| near 1e10 a basic column priced 1e-9 above its cost and the simplex pivoted it
+            // in for itself until the pivot limit: robustness soak, seed 13092).
+            let threshold = real_cost + rc_tol.max(1e-13 * self.wmax * norm(&v));
             // Re-price the candidates of the last pass; a full pass when none is left.
             let mut entering: Option<(usize, f64)> = None;
             if !bland {
                 for &j in &cand {
                     let b = dot(&self.column(j), &v);
-                    if b > threshold && entering.is_none_or(|(_, e)| b > e) {
+                    if b > threshold && entering.is_none_or(|(_, e)| b > e) && !basis.contains(&j) {
                         entering = Some((j, b));
                     }
                 }
@@ -664,7 +671,7 @@ impl PolarLp {
                 let mut worst = threshold;
                 for j in lo..hi {
                     let b = self.steps[j];
-                    if b > threshold {
+                    if b > threshold && !basis.contains(&j) {
                         if bland {
                             cand.push(j);
                             break;
@@ -712,6 +719,7 @@ impl PolarLp {
                     .map(|i| lam[i])
                     .sum();
                 if art > 1e-9 * cabs {
+                    self.phase1_infeasible = true;
                     return Ok(None);
                 }
                 // Drive the artificials at level zero out of the basis.
@@ -1018,6 +1026,21 @@ impl PolarLp {
         self.face_valid = false;
     }
 
+    /// The slack `1 - w_j^T u` of column `j` at the current point.
+    pub fn slack(&self, j: usize) -> f64 {
+        1.0 - dot(&self.column(j), &self.u)
+    }
+
+    /// The round-off of `w_j^T u`: `4e-15 max_j |w_j| |u|`.
+    pub fn round_off(&self) -> f64 {
+        4e-15 * self.wmax * norm(&self.u)
+    }
+
+    /// [`Settings::face_tol`].
+    pub fn settings_face_tol(&self) -> f64 {
+        self.settings.face_tol
+    }
+
     /// Step 3's tolerance: `max(face_tol, 1e-13 max_j |w_j| |u|)`.
     pub fn face_tolerance(&self) -> f64 {
         self.settings
@@ -1047,13 +1070,21 @@ impl PolarLp {
 
     /// Re-solves `c` from scratch with the primal simplex on the 1-norm LP, whose reduced-cost
     /// test sees every violated constraint (it prices `1 - w_j^T u` for all `j`, with no pivot
-    /// threshold). `Ok(true)` if it ends optimal with `u` inside `Q*`.
-    pub fn repair(&mut self, c_unscaled: &V6) -> Result<bool, LpError> {
+    /// threshold). `Some(Optimal)` if it ends optimal with `u` inside `Q*`; `Some(Unbounded)` if
+    /// its phase 1 ends with the artificial columns still carrying `c` (the 1-norm LP is
+    /// infeasible, so (24) is unbounded); `None` if it cannot decide.
+    pub fn repair(&mut self, c_unscaled: &V6) -> Result<Option<Outcome>, LpError> {
         let c: V6 = std::array::from_fn(|i| c_unscaled[i] * self.scale[i]);
         self.repairs += 1;
         self.reset();
         let outcome = self.primal_cold(&c)?;
-        Ok(outcome == Some(Outcome::Optimal) && self.violation() <= self.violation_tolerance())
+        Ok(match outcome {
+            Some(Outcome::Optimal) if self.violation() <= self.violation_tolerance() => {
+                Some(Outcome::Optimal)
+            }
+            None if self.phase1_infeasible => Some(Outcome::Unbounded),
+            _ => None,
+        })
     }
 
     /// Step 3: the columns on the supporting hyperplane `H = {w : u_b^T w = 1}`, i.e. with

@@ -31,6 +31,11 @@ pub struct Polar {
     lambda: Vec<(usize, f64)>,
     /// Per-contact sums of the residual check (reused).
     sums: Vec<(usize, V6)>,
+    /// The row space of `W` when its rank is below 6 (the general solvers' rule, shared): a
+    /// wrench with a component outside it cannot be balanced, and the rest is projected onto it.
+    space: Option<sfc_core::RowSpace>,
+    /// `|u_b| |c| / s` of the last optimal solve (scaled rows), see [`Polar::condition`].
+    condition: f64,
 }
 
 impl Polar {
@@ -56,7 +61,13 @@ impl Polar {
         if lp.prepare_starts().is_err() {
             lp.reset();
         }
+        let space = sfc_core::RowSpace::new(
+            grasp.columns(),
+            sfc_core::characteristic_length(grasp.contacts()),
+        );
         Ok(Polar {
+            space: (space.rank() < 6).then_some(space),
+            condition: 1.0,
             grasp,
             lp,
             step4: Step4::Corrected,
@@ -88,6 +99,14 @@ impl Polar {
     pub fn without_starts(mut self) -> Self {
         self.lp.clear_starts();
         self
+    }
+
+    /// The relative condition number of the last optimum `s` with respect to the wrench:
+    /// `kappa = |u_b| |c| / s` (rows scaled, `c = -w_ext`, `s = u_b^T c`). A perturbation `delta`
+    /// of the wrench (relative) moves `s` by up to `kappa delta` (relative): two correct
+    /// solvers whose feasibility tolerances differ by `delta` may differ that much. At least 1.
+    pub fn condition(&self) -> f64 {
+        self.condition
     }
 
     /// The grasp.
@@ -150,12 +169,16 @@ impl Polar {
 /// robustness proptest, seed 295061857, `s` off by 7e-7).
 const REFINE_TOL: f64 = 1e-13;
 
+/// A vertex that leaves `Q*` by at most this (relative to the right-hand sides 1) is accepted
+/// when the primal simplex cannot repair it: its `s` is then within this fraction of the optimum.
+const GAP_TOL: f64 = 1e-7;
+
 /// After refinement the rows must hold to this (same measure), or the answer is not returned:
 /// a `Failed` status, never forces that do not balance the wrench.
 const RESIDUAL_TOL: f64 = 1e-7;
 
-/// `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_i |sum_{j of contact i} lambda_j w_j|_1)` and the
-/// residual vector: the terms are summed per contact, as `verify` weighs them, so that edges of
+/// The larger of `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_i |sum_{j of contact i} lambda_j w_j|_1)`
+/// and `|c - sum_j lambda_j w_j|_1 / (|c|_1 + 1e-5 sum_j lambda_j |w_j|_1)`, and the residual vector: the terms are summed per contact, as `verify` weighs them, so that edges of
 /// one contact that cancel (a friction coefficient of 6e8: found by the fuzzer) do not make the
 /// residual look small. `sums` is a reused buffer.
 fn residual(
@@ -182,14 +205,25 @@ fn residual(
             sums[slot].1[i] += l * col[i];
         }
     }
-    let size = c.iter().map(|x| x.abs()).sum::<f64>()
+    let cabs = c.iter().map(|x| x.abs()).sum::<f64>();
+    let size = cabs
         + sums
             .iter()
             .map(|(_, w)| w.iter().map(|x| x.abs()).sum::<f64>())
             .sum::<f64>();
+    let terms: f64 = lambda
+        .iter()
+        .map(|&(j, l)| l.abs() * lp.column(j).iter().map(|x| x.abs()).sum::<f64>())
+        .sum();
+    let rabs = r.iter().map(|x| x.abs()).sum::<f64>();
+    // Relative to the per-contact terms, and to |c| with only the round-off of the edge terms
+    // allowed beside it (1e-12 of them at RESIDUAL_TOL): where the terms are 1e3 times the
+    // wrench, the first alone let a wrong face's forces miss the wrench by 6e-6 of its size
+    // (robustness soak, seeds 249849, 179719).
+    let strict = cabs + 1e-5 * terms;
     (
         r,
-        r.iter().map(|x| x.abs()).sum::<f64>() / size.max(f64::MIN_POSITIVE),
+        (rabs / size.max(f64::MIN_POSITIVE)).max(rabs / strict.max(f64::MIN_POSITIVE)),
     )
 }
 
@@ -200,8 +234,17 @@ impl Polar {
     /// Returns the final relative residual.
     fn refine(&mut self, c: &V6) -> f64 {
         let (mut r, mut rel) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
-        for _ in 0..2 {
-            if rel <= REFINE_TOL || self.lambda.is_empty() {
+        let cabs = c
+            .iter()
+            .map(|x| x.abs())
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
+        let plain = |r: &V6| r.iter().map(|x| x.abs()).sum::<f64>() / cabs;
+        for _ in 0..3 {
+            // Both measures: relative to the terms (what the residual check demands) and to
+            // |c| alone, for where the terms are 1e5 times the wrench (coincident contacts) and a
+            // residual small beside them still moves s by 1e-6 (robustness soak, seed 171557).
+            if (rel <= REFINE_TOL && plain(&r) <= REFINE_TOL) || self.lambda.is_empty() {
                 break;
             }
             let cols: Vec<usize> = self.lambda.iter().map(|&(j, _)| j).collect();
@@ -217,7 +260,7 @@ impl Polar {
                 .map(|(&(j, l), d)| (j, (l + d).max(0.0)))
                 .collect();
             let (r2, rel2) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
-            if rel2 >= rel {
+            if plain(&r2) >= plain(&r) {
                 break;
             }
             self.lambda = trial;
@@ -225,6 +268,81 @@ impl Polar {
             rel = rel2;
         }
         rel
+    }
+
+    /// Step 4 on the whole face when eq. (20) and its refinement do not balance the wrench (a
+    /// degenerate vertex whose basis misses a direction the face has: symmetric rings,
+    /// duplicated contacts, columns over many decades; robustness soak, seed 2769): nonnegative
+    /// least squares on `W_1` ([`sfc_core::nnls`]). Any nonnegative solution on the face is
+    /// optimal (`1^T lambda = u_b^T c`). Kept if its residual is smaller; returns the residual.
+    fn on_face(&mut self, c: &V6) -> f64 {
+        let face = self.lp.face().to_vec();
+        let cols: Vec<Vec<f64>> = face.iter().map(|&j| self.lp.column(j).to_vec()).collect();
+        let sol = sfc_core::nnls(&cols, c);
+        let trial: Vec<(usize, f64)> = face
+            .iter()
+            .zip(sol.x)
+            .filter(|(_, l)| *l > 0.0)
+            .map(|(&j, l)| (j, l))
+            .collect();
+        let (_, before) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
+        let (_, after) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
+        if after < before {
+            self.lambda = trial;
+            after
+        } else {
+            before
+        }
+    }
+
+    /// Whether `c` (unscaled) lies within [`sfc_core::CONE_TOL`] of the cone of the primitive
+    /// wrenches, by nonnegative least squares on all of them, with forces within
+    /// [`sfc_core::MAX_AMPLIFICATION`]: the last word when both simplex methods are undecided
+    /// (rare: it costs a pass of NNLS over `W`).
+    fn within_cone(&mut self, c: &V6) -> bool {
+        let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
+        let cols: Vec<Vec<f64>> = (0..self.lp.len())
+            .map(|j| self.lp.column(j).to_vec())
+            .collect();
+        let sol = sfc_core::nnls(&cols, &scaled);
+        // Balanced only within the shared amplification guard, like every answer (NNLS's
+        // lambda costs at least the optimum: robustness soak, seed 264974, 6e8 times the wrench).
+        let cnorm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let s_unit = sol.x.iter().sum::<f64>() / cnorm.max(f64::MIN_POSITIVE);
+        sol.residual <= sfc_core::CONE_TOL
+            && s_unit * self.lp.column_norm_max() <= sfc_core::MAX_AMPLIFICATION
+    }
+
+    /// See the call in `distribute`: lambda on the tight face if the face pass's lambda costs
+    /// more than `u_b^T c` and the tight face balances the wrench as well.
+    fn tighten(&mut self, c: &V6) {
+        let s: f64 = self.lambda.iter().map(|(_, l)| l).sum();
+        let u = *self.lp.u();
+        let cu: f64 = c.iter().zip(&u).map(|(a, b)| a * b).sum();
+        if s - cu <= 1e-9 * s.abs() {
+            return;
+        }
+        let tight = self.lp.settings_face_tol().max(self.lp.round_off());
+        let face: Vec<usize> = self
+            .lp
+            .face()
+            .to_vec()
+            .into_iter()
+            .filter(|&j| self.lp.slack(j) <= tight)
+            .collect();
+        let cols: Vec<Vec<f64>> = face.iter().map(|&j| self.lp.column(j).to_vec()).collect();
+        let sol = sfc_core::nnls(&cols, c);
+        let trial: Vec<(usize, f64)> = face
+            .iter()
+            .zip(sol.x)
+            .filter(|(_, l)| *l > 0.0)
+            .map(|(&j, l)| (j, l))
+            .collect();
+        let (_, rel) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
+        let s2: f64 = trial.iter().map(|(_, l)| l).sum();
+        if rel <= RESIDUAL_TOL && s2 < s {
+            self.lambda = trial;
+        }
     }
 
     fn failed(&self, detail: String) -> DistributeError {
@@ -247,6 +365,17 @@ impl Distributor for Polar {
         if !self.warm {
             self.lp.reset();
         }
+        // A rank-deficient W: the component of w_ext outside its row space decides "cannot be
+        // balanced" by the same tolerance as every other method (sfc_core::RowSpace), not by
+        // whether the walk's round-off finds an unbounded direction; the rest is what (24) sees.
+        let projected;
+        let w_ext = match &self.space {
+            None => w_ext,
+            Some(space) => {
+                projected = space.project(w_ext).ok_or(DistributeError::Infeasible)?;
+                &projected
+            }
+        };
         // Step 2: LP (24), maximize -w_ext^T u subject to w_ij^T u <= 1.
         let c: V6 = std::array::from_fn(|i| -w_ext[i]);
         let outcome = self.lp.solve(&c).map_err(|e| match e {
@@ -267,28 +396,68 @@ impl Distributor for Polar {
                 .lp
                 .repair(&c)
                 .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
-            if !repaired {
-                if outcome == Outcome::Unbounded {
-                    return Err(DistributeError::Infeasible);
+            match repaired {
+                Some(Outcome::Optimal) => {}
+                // The primal simplex's phase 1 cannot carry the wrench: cannot be balanced (a
+                // walk that ended just outside Q*: robustness soak, seed 66872).
+                Some(Outcome::Unbounded) => return Err(DistributeError::Infeasible),
+                // Undecided: the distance of the wrench from the cone of W decides (robustness
+                // soak, seed 66872: the primal simplex's basis lost its digits; seed 260234: a
+                // warm walk's "unbounded" was wrong).
+                None if !self.within_cone(&c) => return Err(DistributeError::Infeasible),
+                // Balanceable, but the primal simplex cannot say how cheaply: the walk's vertex
+                // again, from a cold start, accepted if it leaves Q* by at most GAP_TOL: then
+                // u / (1 + violation) is feasible for (24), so s is within GAP_TOL of the
+                // optimum (robustness soak, seed 87375: 2.8e-9).
+                None => {
+                    self.lp.reset();
+                    let again = self.lp.solve(&c).ok();
+                    // The cold walk's vertex, if it is (nearly) inside Q*.
+                    let by = self.lp.violation();
+                    if again != Some(Outcome::Optimal) || by > GAP_TOL {
+                        return Err(self.failed(format!(
+                            "the optimal vertex leaves Q* by {by:e} and the primal simplex could not repair it"
+                        )));
+                    }
                 }
-                let by = self.lp.violation();
-                return Err(self.failed(format!(
-                    "the optimal vertex leaves Q* by {by:e} and the primal simplex could not repair it"
-                )));
             }
         }
-        let pivots = self.lp.pivots();
-        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative), refined.
+        let mut pivots = self.lp.pivots();
+        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative), refined; on the
+        // whole face by NNLS if that does not balance the wrench; and if the face itself is
+        // wrong (a warm walk's vertex whose multipliers lost their digits), once more from the
+        // primal simplex's vertex.
         let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
-        let corrected = self.step4_lambda(&scaled);
+        let mut corrected = self.step4_lambda(&scaled);
         if self.step4 == Step4::Corrected || !corrected {
-            let rel = self.refine(&scaled);
+            let mut rel = self.refine(&scaled);
+            if rel > RESIDUAL_TOL {
+                rel = rel.min(self.on_face(&scaled));
+            }
+            if rel > RESIDUAL_TOL && inside {
+                let repaired = self
+                    .lp
+                    .repair(&c)
+                    .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
+                if repaired == Some(Outcome::Optimal) {
+                    pivots += self.lp.pivots();
+                    corrected = self.step4_lambda(&scaled);
+                    rel = self.refine(&scaled);
+                    if rel > RESIDUAL_TOL {
+                        rel = rel.min(self.on_face(&scaled));
+                    }
+                }
+            }
             if rel > RESIDUAL_TOL {
                 return Err(self.failed(format!(
                     "Step 4 balances the wrench only to {rel:e} (relative)"
                 )));
             }
         }
+        // Where |u_b| is large the face tolerance is loose (1e-13 |w| |u_b|), and lambda may use
+        // columns that are not quite on H: then s = 1^T lambda exceeds u_b^T c by their slack.
+        // Once more on the columns within round-off of H (robustness soak, seed 171557: 1.5e-6).
+        self.tighten(&scaled);
         // The same amplification guard as the general solvers (sfc_core::RowSpace::believable):
         // forces 1e8 times the wrench are round-off of nearly dependent columns, not an answer.
         let cnorm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -297,6 +466,12 @@ impl Distributor for Polar {
         {
             return Err(DistributeError::Infeasible);
         }
+        let unorm = self.lp.u().iter().map(|x| x * x).sum::<f64>().sqrt();
+        self.condition = if s_scaled > 0.0 {
+            unorm * cnorm / s_scaled
+        } else {
+            1.0
+        };
         // Step 5: forces by eq. (11); s by eq. (17).
         let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());
         let s = forces.iter().map(|f| f[0]).sum();

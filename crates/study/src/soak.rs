@@ -12,6 +12,13 @@ use sfc_scenarios::hard::{self, Family};
 /// solvers' stated accuracy is 1e-7).
 pub const SOAK_TOL: f64 = 1e-6;
 
+/// The general solvers' feasibility tolerance on the unit right-hand side (HiGHS at its
+/// tightest, and `sfc_l1lp`'s refinement target): where the optimum is ill-conditioned
+/// (`Polar::condition` = `kappa`), optima may differ by `kappa` times this and both be right, so
+/// two optima agree within `SOAK_TOL + kappa * FEASIBILITY` (relative). How many comparisons
+/// needed the second term is reported.
+pub const FEASIBILITY: f64 = 1e-10;
+
 /// One case where the two methods did not agree, or an answer was wrong.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Disagreement {
@@ -36,6 +43,11 @@ pub struct SoakReport {
     pub optimal: u64,
     /// Wrenches both found infeasible.
     pub infeasible: u64,
+    /// Of `optimal`: those that agree only within the conditioning term
+    /// (`kappa * FEASIBILITY`, [`FEASIBILITY`]), not within `SOAK_TOL` alone.
+    pub conditioned: u64,
+    /// The largest `kappa` among the optimal wrenches.
+    pub kappa_max: f64,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
 }
@@ -54,9 +66,20 @@ fn judge(
     }
 }
 
-fn one(seed: u64, backend: &str) -> (u64, u64, u64, Vec<Disagreement>) {
+/// What one case contributes to the report.
+#[derive(Default)]
+struct Part {
+    n: u64,
+    opt: u64,
+    inf: u64,
+    conditioned: u64,
+    kappa_max: f64,
+    out: Vec<Disagreement>,
+}
+
+fn one(seed: u64, backend: &str) -> Part {
     let mut out = Vec::new();
-    let (mut n, mut opt, mut inf) = (0, 0, 0);
+    let (mut n, mut opt, mut inf, mut conditioned, mut kappa_max) = (0, 0, 0, 0, 0.0_f64);
     let case = match hard::case(seed) {
         Ok(c) => c,
         Err(e) => {
@@ -66,7 +89,10 @@ fn one(seed: u64, backend: &str) -> (u64, u64, u64, Vec<Disagreement>) {
                 family: Family::ALL[(seed % 5) as usize],
                 detail: format!("case not built: {e}"),
             });
-            return (0, 0, 0, out);
+            return Part {
+                out,
+                ..Part::default()
+            };
         }
     };
     let mut push = |wrench: usize, detail: String| {
@@ -81,7 +107,10 @@ fn one(seed: u64, backend: &str) -> (u64, u64, u64, Vec<Disagreement>) {
         Ok(g) => g,
         Err(e) => {
             push(0, format!("grasp not built: {e}"));
-            return (0, 0, 0, out);
+            return Part {
+                out,
+                ..Part::default()
+            };
         }
     };
     let mut polar = Polar::new(g.clone());
@@ -89,30 +118,52 @@ fn one(seed: u64, backend: &str) -> (u64, u64, u64, Vec<Disagreement>) {
         Some(Ok(b)) => b,
         Some(Err(e)) => {
             push(0, format!("{backend} not built: {e}"));
-            return (0, 0, 0, out);
+            return Part {
+                out,
+                ..Part::default()
+            };
         }
         None => {
             push(0, format!("{backend} is not compiled in"));
-            return (0, 0, 0, out);
+            return Part {
+                out,
+                ..Part::default()
+            };
         }
     };
     for (i, w) in case.wrenches.iter().enumerate() {
         n += 1;
         let p = judge(&g, w, &polar.distribute(w));
+        let kappa = polar.condition();
         let l = judge(&g, w, &lp.distribute(w));
         match (p, l) {
             (Ok(Some(a)), Ok(Some(b))) => {
-                if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) || a == b {
+                let scale = a.abs().max(b.abs());
+                kappa_max = kappa_max.max(kappa);
+                if (a - b).abs() <= SOAK_TOL * scale || a == b {
                     opt += 1;
+                } else if (a - b).abs() <= (SOAK_TOL + kappa * FEASIBILITY) * scale {
+                    opt += 1;
+                    conditioned += 1;
                 } else {
-                    push(i, format!("s differs: polar {a:e}, {backend} {b:e}"));
+                    push(
+                        i,
+                        format!("s differs: polar {a:e}, {backend} {b:e} (kappa {kappa:e})"),
+                    );
                 }
             }
             (Ok(None), Ok(None)) => inf += 1,
             (p, l) => push(i, format!("polar {p:?}, {backend} {l:?}")),
         }
     }
-    (n, opt, inf, out)
+    Part {
+        n,
+        opt,
+        inf,
+        conditioned,
+        kappa_max,
+        out,
+    }
 }
 
 /// Runs seeds `first..first + cases` through polar and `backend`.
@@ -122,17 +173,19 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
     let starts: Vec<u64> = (0..cases.div_ceil(chunk))
         .map(|c| first + c * chunk)
         .collect();
-    let parts: Vec<(u64, u64, u64, Vec<Disagreement>)> = starts
+    let parts: Vec<Part> = starts
         .par_iter()
         .map(|&s| {
             let end = (s + chunk).min(first + cases);
-            let mut acc = (0, 0, 0, Vec::new());
+            let mut acc = Part::default();
             for seed in s..end {
-                let (n, o, i, d) = one(seed, backend);
-                acc.0 += n;
-                acc.1 += o;
-                acc.2 += i;
-                acc.3.extend(d);
+                let p = one(seed, backend);
+                acc.n += p.n;
+                acc.opt += p.opt;
+                acc.inf += p.inf;
+                acc.conditioned += p.conditioned;
+                acc.kappa_max = acc.kappa_max.max(p.kappa_max);
+                acc.out.extend(p.out);
                 progress.tick();
             }
             acc
@@ -142,11 +195,13 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
         cases,
         ..SoakReport::default()
     };
-    for (n, o, i, d) in parts {
-        report.wrenches += n;
-        report.optimal += o;
-        report.infeasible += i;
-        report.disagreements.extend(d);
+    for p in parts {
+        report.wrenches += p.n;
+        report.optimal += p.opt;
+        report.infeasible += p.inf;
+        report.conditioned += p.conditioned;
+        report.kappa_max = report.kappa_max.max(p.kappa_max);
+        report.disagreements.extend(p.out);
     }
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report

@@ -197,3 +197,84 @@ fn fuzz_crash_00c9e407_huge_mu_balances_or_refuses() {
         }
     }
 }
+
+/// The soak's seeds of session 3 (`cargo xtask soak --backend highs`), each a fixed bug:
+/// 3132 (a coincident grasp's spin moments read as rank deficiency: the row space by an SVD),
+/// 37010 (a rank-5 grasp: polar now projects onto the row space like the general solvers),
+/// 1835 (HiGHS missed a 1e-10 on a column 1e5 times longer: columns normalized), 2769 (Step 4 on
+/// a ring's degenerate vertex: NNLS on the face), 13092 (the primal simplex pivoted a basic
+/// column in for itself), 66872 and 264974 (undecided: the distance from the cone decides),
+/// 87033 (HiGHS's vertex bought s with a residual of 1e-8: re-solved at 1e-10), 87375 (a vertex
+/// 2.8e-9 outside Q*, accepted within its gap), 249849 and 179719 (a wrong face balanced to 6e-6
+/// of the wrench), 260234 (NNLS stopped on gradients of 3e-13 with a residual of 1e-7), 14072
+/// (HiGHS undecided on an infeasible wrench). 171557 has its own test below.
+const SOAK_SEEDS: [u64; 13] = [
+    3132, 37010, 1835, 2769, 13092, 66872, 264974, 87033, 87375, 249849, 179719, 260234, 14072,
+];
+
+/// Soak seed 171557 (coincident contacts, `|u_b|` 8e6): polar's lambda once used columns within
+/// the loose face tolerance but not on `H`, and `s` exceeded `u_b^T c` by 1.5e-6; now `s` is
+/// certified by its own dual: `u_b / (1 + violation)` is feasible for (24), so
+/// `u_b^T c / (1 + violation) <= s* <= s`, and the two bounds meet to 1e-8. (HiGHS and clarabel
+/// answer 1.5e-6 above; HiGHS's own duality gap shows it, but a re-solve at 1e-10 does not
+/// close it: the one disagreement of `cargo xtask soak` over seeds 0..300000.)
+#[test]
+fn soak_seed_171557_polar_is_certified_by_its_dual() {
+    let case = hard::case(171_557).expect("valid");
+    let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
+    let mut polar = Polar::new(g);
+    for (i, w) in case.wrenches.iter().enumerate() {
+        let Ok(d) = polar.distribute(w) else {
+            panic!("seed 171557 wrench {i}: polar refused");
+        };
+        assert!(verify(&case.contacts, w, &d, Tolerance::uniform(TOL)).is_ok());
+        if d.s == 0.0 {
+            continue;
+        }
+        let lp = polar.lp_mut();
+        let (scale, u) = (*lp.scale(), *lp.u());
+        let lower: f64 =
+            (0..6).map(|k| -w[k] * scale[k] * u[k]).sum::<f64>() / (1.0 + lp.violation().max(0.0));
+        assert!(
+            lower <= d.s * (1.0 + 1e-8) && d.s <= lower * (1.0 + 1e-8),
+            "wrench {i}: s {:e}, dual bound {lower:e}",
+            d.s
+        );
+    }
+}
+
+/// Polar on every soak seed in sequence (warm starts as in the soak): every answer verifies, and
+/// clarabel (an interior point method, independent of both simplex codes) agrees or fails.
+#[test]
+fn soak_seeds_of_session_3_polar_verifies_and_agrees_with_clarabel() {
+    for seed in SOAK_SEEDS {
+        let case = hard::case(seed).expect("valid");
+        let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
+        let mut polar = Polar::new(g.clone());
+        let mut lp = Clarabel::new(g).expect("builds");
+        for (i, w) in case.wrenches.iter().enumerate() {
+            let p = s_of(&case.contacts, w, polar.distribute(w))
+                .unwrap_or_else(|e| panic!("seed {seed} wrench {i}: polar {e}"));
+            match (p, s_of(&case.contacts, w, lp.distribute(w))) {
+                (Some(a), Ok(Some(b))) => {
+                    assert!(
+                        close(a, b, TOL + 1e-10 * polar.condition()),
+                        "seed {seed} wrench {i}: polar {a:e} clarabel {b:e}"
+                    )
+                }
+                (None, Ok(None)) | (_, Err(_)) => {}
+                other => panic!("seed {seed} wrench {i}: {other:?}"),
+            }
+        }
+    }
+}
+
+/// The same seeds through the soak itself against HiGHS: no disagreement.
+#[cfg(feature = "highs")]
+#[test]
+fn soak_seeds_of_session_3_agree_with_highs() {
+    for seed in SOAK_SEEDS {
+        let r = sfc_study::soak::run(seed, 1, "highs", &sfc_study::Silent);
+        assert!(r.disagreements.is_empty(), "{:?}", r.disagreements);
+    }
+}
