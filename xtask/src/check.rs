@@ -29,6 +29,7 @@ const CHARTS: &[&str] = &[
     "fig3-flask-forces",
     "accuracy-vs-cost",
     "scaling",
+    "bracket-vs-excess",
 ];
 
 pub fn check(dir: &Path) -> Result<String, String> {

@@ -205,14 +205,15 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
         o,
         "## Files\n\n\
          | file | what |\n|---|---|\n\
-         | `sweep.csv` | one row per scenario, model, (J, K) cell and method: excess against the exact SOCP (median, p95, max), time, pivots/iterations, Step-4 corrections, Pareto flags |\n\
+         | `sweep.csv` | one row per scenario, model, (J, K) cell and method: excess against the exact SOCP (median, p95, max), time, pivots/iterations, Step-4 corrections, Pareto flags; for the polar rows the certified gap (median, max) and bracket violations |\n\
          | `scaling.csv` | time per solve against ml for every method, varying m and l separately, with the fitted log-log slope and its 95% interval |\n\
          | `recommend.csv` | the cheapest (J, K) per model whose p95 excess is within 0.1, 0.01, 0.001 |\n\
          | `flask-forces.csv` | every finger's f_n, f_o, f_t, f_s along the flask trajectory, polar and SOCP |\n\
          | `fig1-linearization.{{svg,png}}` | the paper's Fig. 1: S_l and S_e with their inscribed polytopes |\n\
          | `fig3-flask-forces.{{svg,png}}` | the paper's Fig. 3: finger forces on the flask, polar solid, SOCP dashed |\n\
          | `accuracy-vs-cost.{{svg,png}}` | p95 excess against time per solve and against edges per contact, Pareto fronts, MuJoCo and GraspIt! labelled |\n\
-         | `scaling.{{svg,png}}` | log-log time against ml per method, slopes in the legend |\n"
+         | `scaling.{{svg,png}}` | log-log time against ml per method, slopes in the legend |\n\
+         | `bracket-vs-excess.{{svg,png}}` | per (J, K) cell, the certified gap (circumscribed cones, no SOCP) against the true excess, max and median |\n"
     );
 
     // 1. The paper's example.
@@ -423,6 +424,55 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
             pct(r.excess_p95),
             us(r.time_median_ns)
         );
+    }
+    o.push('\n');
+
+    // 6. The certificate.
+    let _ = writeln!(
+        o,
+        "## 6. How tight is the certificate? Certified gap against true excess
+
+         The polar method on the circumscribed cones gives `s_lower <= s_exact` without the SOCP; the certified gap          `s / s_lower - 1` bounds the true excess `s / s_exact - 1` from above. Per model, over the paper's grid          (polar rows of `sweep.csv`): the ratio gap / excess of each cell's largest values (median over cells, and its range),          and the cells where the bracket failed to hold the exact optimum (`bracket_violations`, the law says 0):
+
+         | scenario | model | cells | gap_max / excess_max: median | range | gap at the paper's J = 10, K = 1 (max) | true excess there (max) | bracket violations |
+|---|---|---|---|---|---|---|---|"
+    );
+    for scenario in ["flask", "random"] {
+        for model in ["point", "soft-linear", "soft-elliptic"] {
+            let rows: Vec<&SweepRow> = study
+                .sweep
+                .iter()
+                .filter(|r| r.scenario == scenario && r.model == model && r.method == "polar")
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let mut ratios: Vec<f64> = rows
+                .iter()
+                .filter_map(|r| {
+                    let (g, e) = (r.gap_max?, r.excess_max?);
+                    (e > 0.0 && g.is_finite() && e.is_finite()).then_some(g / e)
+                })
+                .collect();
+            ratios.sort_by(f64::total_cmp);
+            let med = sfc_study::stats::median(&ratios);
+            let paper = rows
+                .iter()
+                .find(|r| r.j == Some(10) && r.k == Some(1) && r.linearization == "paper");
+            let violations: usize = rows.iter().map(|r| r.bracket_violations).sum();
+            let _ = writeln!(
+                o,
+                "| {scenario} | {model} | {} | {} | {} | {} | {} | {violations} |",
+                rows.len(),
+                med.map_or("-".into(), |v| format!("{v:.2}")),
+                match (ratios.first(), ratios.last()) {
+                    (Some(a), Some(b)) => format!("{a:.2} .. {b:.2}"),
+                    _ => "-".into(),
+                },
+                pct(paper.and_then(|r| r.gap_max)),
+                pct(paper.and_then(|r| r.excess_max)),
+            );
+        }
     }
     o.push('\n');
 

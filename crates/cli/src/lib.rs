@@ -70,6 +70,37 @@ enum Command {
         /// Print counts, the sum of s and timing instead of every point.
         #[arg(long)]
         summary: bool,
+        /// With the polar method: also solve on the circumscribed cones, and give each point
+        /// `s_lower` (a lower bound on the exact least s) and `gap` (`s / s_lower - 1`, a bound on
+        /// the relative excess over the exact optimum), no SOCP needed.
+        #[arg(long)]
+        bracket: bool,
+    },
+    /// The cheapest (J, K) whose certified gap (or, with --exact, true excess over the SOCP) is
+    /// at most the tolerance on every wrench of the file. Cells are tried in order of primitive
+    /// wrenches (ties by measured time), J <= 128, K <= 12, at most 1024 edges per contact.
+    Recommend {
+        /// Scenario file (JSON), or `-` for standard input.
+        file: String,
+        /// The largest relative gap accepted, e.g. 0.01 for 1%.
+        #[arg(long, allow_negative_numbers = true)]
+        tolerance: f64,
+        /// Judge by the true excess over the exact SOCP instead of the certified gap.
+        #[arg(long)]
+        exact: bool,
+        /// Largest J of the grid.
+        #[arg(long = "j-max", default_value_t = 128, allow_negative_numbers = true)]
+        j_max: usize,
+        /// Largest K of the grid (soft-elliptic contacts only).
+        #[arg(long = "k-max", default_value_t = 12, allow_negative_numbers = true)]
+        k_max: usize,
+        /// Most edges of one contact in a cell of the grid.
+        #[arg(
+            long = "max-edges",
+            default_value_t = 1024,
+            allow_negative_numbers = true
+        )]
+        max_edges: usize,
     },
     /// Scenario files of the paper's example.
     #[command(subcommand)]
@@ -217,6 +248,7 @@ struct SolveArgs {
     lin: LinArgs,
     step4: Step4Arg,
     summary: bool,
+    bracket: bool,
 }
 
 fn method_for(g: Grasp, a: &SolveArgs) -> Result<Box<dyn Distributor>, Failure> {
@@ -265,9 +297,22 @@ fn method_for(g: Grasp, a: &SolveArgs) -> Result<Box<dyn Distributor>, Failure> 
 }
 
 fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failure> {
+    if a.bracket && a.method != Method::Polar {
+        return Err(input(
+            "--bracket: the certified gap comes from the polar method (use --method polar)",
+        ));
+    }
     let s = load(file, stdin)?;
-    let g = grasp(&s, linearization(a.lin)?)?;
+    let lin = linearization(a.lin)?;
+    let g = grasp(&s, lin)?;
     let mut method = method_for(g, &a)?;
+    // The circumscribed cones' polar method, for s_lower.
+    let mut outer = if a.bracket {
+        Some(Polar::new(grasp(&s, lin.circumscribed())?))
+    } else {
+        None
+    };
+    let mut gap_max: Option<f64> = None;
     let mut points = Vec::with_capacity(s.wrenches.len());
     let mut times_ns = Vec::with_capacity(s.wrenches.len());
     let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
@@ -303,6 +348,31 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
         if let (Some(times), Some(obj)) = (&s.times, point.as_object_mut()) {
             obj.insert("t".to_string(), json!(times[i]));
         }
+        if let (Some(outer), Some(obj)) = (outer.as_mut(), point.as_object_mut()) {
+            let s_lower = match outer.distribute(w) {
+                Ok(d) => Some(d.s),
+                Err(DistributeError::Infeasible) => None,
+                Err(e) => return Err(Failure::Internal(format!("wrenches[{i}]: outer: {e}"))),
+            };
+            let upper = obj.get("s").and_then(Value::as_f64);
+            // s_lower <= s always (round-off could put them a hair apart the wrong way).
+            let s_lower = match (s_lower, upper) {
+                (Some(lo), Some(s)) => Some(lo.min(s)),
+                (lo, _) => lo,
+            };
+            let gap = match (upper, s_lower) {
+                (Some(s), Some(lo)) => Some(sfc_polar::gap(s, lo)),
+                // Infinite (the inscribed cones cannot balance what the outer ones can), or
+                // certified infeasible: no number.
+                _ => None,
+            };
+            if let Some(g) = gap {
+                gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
+            }
+            let finite = |x: Option<f64>| x.filter(|v| v.is_finite());
+            obj.insert("s_lower".to_string(), json!(s_lower));
+            obj.insert("gap".to_string(), json!(finite(gap)));
+        }
         points.push(point);
     }
     if a.summary {
@@ -323,6 +393,7 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
             "s_sum": s_sum,
             "time_total_ns": times_ns.iter().sum::<f64>(),
             "time_median_ns": median,
+            "gap_max": gap_max.filter(|g| g.is_finite()),
         }));
     }
     Ok(json!({
@@ -331,6 +402,60 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
         "k": a.lin.k,
         "points": points,
     }))
+}
+
+struct RecommendArgs {
+    tolerance: f64,
+    exact: bool,
+    limits: sfc_study::certify::Limits,
+}
+
+fn recommend(file: &str, stdin: &mut dyn Read, a: RecommendArgs) -> Result<Value, Failure> {
+    if !(a.tolerance.is_finite() && a.tolerance > 0.0) {
+        return Err(input(format!(
+            "--tolerance: must be a positive number (a relative gap, e.g. 0.01), got {}",
+            a.tolerance
+        )));
+    }
+    if a.limits.j_max < 3 {
+        return Err(input(format!(
+            "--j-max: must be at least 3, got {}",
+            a.limits.j_max
+        )));
+    }
+    if a.limits.k_max < 1 {
+        return Err(input("--k-max: must be at least 1, got 0"));
+    }
+    let s = load(file, stdin)?;
+    if s.wrenches.is_empty() {
+        return Err(input(format!(
+            "{file}: wrenches: empty, nothing to certify"
+        )));
+    }
+    let r = sfc_study::certify::recommend(&s.contacts, &s.wrenches, a.tolerance, a.exact, a.limits)
+        .map_err(|e| match e {
+            sfc_study::certify::CertifyError::Solve(m) => Failure::Internal(m),
+            other => input(format!("--tolerance: {other}")),
+        })?;
+    let c = &r.cell;
+    let mut out = json!({
+        "j": c.lin.j(),
+        "k": c.lin.k(),
+        "edges_per_contact": c.edges_per_contact,
+        "primitive_wrenches": c.primitive_wrenches,
+        "gap_max": Some(c.gap_max).filter(|g| g.is_finite()),
+        "time_median_ns": c.time_median_ns,
+        "cells_tried": r.cells_tried,
+        "tolerance": a.tolerance,
+        "judged_by": if a.exact { "excess" } else { "gap" },
+    });
+    if let (true, Some(obj)) = (a.exact, out.as_object_mut()) {
+        obj.insert(
+            "excess_max".to_string(),
+            json!(c.excess_max.filter(|e| e.is_finite())),
+        );
+    }
+    Ok(out)
 }
 
 fn scenario_flask(points: u64, model: FlaskModel, mu: f64, mu_s: f64) -> Result<String, Failure> {
@@ -362,6 +487,7 @@ fn dispatch(cli: Cli, stdin: &mut dyn Read) -> Result<String, Failure> {
             lin,
             step4,
             summary,
+            bracket,
         } => solve(
             &file,
             stdin,
@@ -371,6 +497,28 @@ fn dispatch(cli: Cli, stdin: &mut dyn Read) -> Result<String, Failure> {
                 lin,
                 step4,
                 summary,
+                bracket,
+            },
+        )
+        .map(|v| v.to_string()),
+        Command::Recommend {
+            file,
+            tolerance,
+            exact,
+            j_max,
+            k_max,
+            max_edges,
+        } => recommend(
+            &file,
+            stdin,
+            RecommendArgs {
+                tolerance,
+                exact,
+                limits: sfc_study::certify::Limits {
+                    j_max,
+                    k_max,
+                    max_edges,
+                },
             },
         )
         .map(|v| v.to_string()),
@@ -411,7 +559,7 @@ fn clap_error(e: &clap::Error) -> Outcome {
         return Outcome {
             code: 2,
             stdout: String::new(),
-            stderr: "error: a subcommand is required: inspect, closure, solve or scenario (see `sfc --help`)\n".to_string(),
+            stderr: "error: a subcommand is required: inspect, closure, solve, recommend or scenario (see `sfc --help`)\n".to_string(),
         };
     }
     // The message is the first paragraph (a missing argument's name is on the lines after the

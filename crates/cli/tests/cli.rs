@@ -121,6 +121,72 @@ fn solve_polar_on_the_flask() {
     assert!(summary["s_sum"].as_f64().expect("sum") > 0.0);
 }
 
+/// `--bracket`: every point carries `s_lower <= s` and `gap = s / s_lower - 1`, and the exact
+/// SOCP (run through the same binary) lies in the bracket.
+#[test]
+fn solve_polar_with_the_bracket_holds_the_exact_socp() {
+    let file = flask_file("31");
+    let args = [
+        "solve",
+        "-",
+        "--method",
+        "polar",
+        "--j",
+        "10",
+        "--k",
+        "1",
+        "--bracket",
+    ];
+    let v = json(&sfc(&args, Some(&file)));
+    let exact = json(&sfc(&["solve", "-", "--method", "socp"], Some(&file)));
+    let points = v["points"].as_array().expect("points");
+    let socp = exact["points"].as_array().expect("points");
+    assert_eq!(points.len(), 31);
+    for (p, e) in points.iter().zip(socp) {
+        let s = p["s"].as_f64().expect("s");
+        let lo = p["s_lower"].as_f64().expect("s_lower");
+        let gap = p["gap"].as_f64().expect("gap");
+        let se = e["s"].as_f64().expect("exact s");
+        assert!(
+            lo <= se * (1.0 + 1e-6) && se <= s * (1.0 + 1e-6),
+            "{lo} {se} {s}"
+        );
+        assert!((gap - (s / lo - 1.0)).abs() < 1e-12);
+        // The paper's J = 10: the bicone's polygon ratio 1 / cos(18 deg) - 1 = 5.1% bounds it.
+        assert!(gap > 0.0 && gap < 0.06, "{gap}");
+    }
+    let summary = json(&sfc(&[&args[..], &["--summary"]].concat(), Some(&file)));
+    assert!(summary["gap_max"].as_f64().expect("gap_max") < 0.06);
+}
+
+/// `sfc recommend`: the contract's fields; `excess_max` only with `--exact`.
+#[test]
+fn recommend_prints_the_cheapest_certified_cell() {
+    let file = flask_file("31");
+    let v = json(&sfc(
+        &["recommend", "-", "--tolerance", "0.01"],
+        Some(&file),
+    ));
+    for key in [
+        "j",
+        "k",
+        "edges_per_contact",
+        "primitive_wrenches",
+        "gap_max",
+    ] {
+        assert!(v[key].is_number(), "{key}: {v}");
+    }
+    assert!(v.get("excess_max").is_none());
+    assert!(v["gap_max"].as_f64().expect("gap") <= 0.01);
+    assert_eq!(v["k"].as_u64(), Some(1), "the bicone has no K");
+    let e = json(&sfc(
+        &["recommend", "-", "--tolerance", "0.01", "--exact"],
+        Some(&file),
+    ));
+    assert!(e["excess_max"].as_f64().expect("excess") <= 0.01);
+    assert!(e["primitive_wrenches"].as_u64() <= v["primitive_wrenches"].as_u64());
+}
+
 const OPPOSED: &str = r#"{"name": "opposed", "contacts": [
   {"position": [20, 0, 0], "normal": [-1, 0, 0], "model": "frictionless"},
   {"position": [-20, 0, 0], "normal": [1, 0, 0], "model": "frictionless"}],

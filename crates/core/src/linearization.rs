@@ -17,6 +17,22 @@ pub struct Linearization {
     j: usize,
     k: usize,
     scheme: Scheme,
+    bound: Bound,
+}
+
+/// Whether the polytope lies inside the exact section or contains it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Bound {
+    /// Every edge on the exact cone's boundary (eq. 9-10): the polytope is inscribed, every
+    /// answer is exactly feasible, and its `s` is an upper bound on the exact least `s`.
+    #[default]
+    Inscribed,
+    /// The same edges scaled out until the polytope contains the exact section: a ring of `J`
+    /// points by `1 / cos(pi / J)` (point contacts, and the soft-linear bicone, whose poles stay),
+    /// the soft-elliptic polytope by `1 / rho`, `rho` its inradius in coordinates where the
+    /// ellipsoid is the unit sphere ([`Linearization::inradius`]). Its least `s` is a lower bound
+    /// on the exact one; its forces are not feasible.
+    Circumscribed,
 }
 
 /// Which family of rings a [`Linearization`] places on the exact section.
@@ -59,6 +75,7 @@ impl Linearization {
             j,
             k,
             scheme: Scheme::Paper,
+            bound: Bound::Inscribed,
         })
     }
 
@@ -69,6 +86,72 @@ impl Linearization {
             j: 8,
             k: 2,
             scheme: Scheme::GraspIt,
+            bound: Bound::Inscribed,
+        }
+    }
+
+    /// The circumscribed twin of this linearization: the same edges scaled out
+    /// ([`Bound::Circumscribed`]), the same counts.
+    pub fn circumscribed(self) -> Self {
+        Linearization {
+            bound: Bound::Circumscribed,
+            ..self
+        }
+    }
+
+    /// The inscribed twin (eq. 9-10 as the paper writes it).
+    pub fn inscribed(self) -> Self {
+        Linearization {
+            bound: Bound::Inscribed,
+            ..self
+        }
+    }
+
+    /// Inscribed or circumscribed.
+    pub fn bound(&self) -> Bound {
+        self.bound
+    }
+
+    /// The inradius `rho` of the inscribed soft-elliptic polytope in coordinates where the
+    /// ellipsoid (eq. 8) is the unit sphere (`f_o / mu`, `f_t / mu`, `f_s / mu_s` at `f_n = 1`):
+    /// the least distance from the origin to a facet plane. For the paper's rings (aligned, the
+    /// same `J` azimuths at every latitude) the facets are the trapezoids between neighbouring
+    /// rings and the triangles at the poles, whose planes pass at the mid-azimuth: in the
+    /// meridian half-plane a ring at latitude `phi` sits at `(cos(pi / J) cos phi, sin phi)`, a
+    /// pole at `(0, +-1)`, and `rho` is the least distance from the origin to the line through two
+    /// neighbours (closed form). GraspIt!'s rings are not aligned: `rho` from their 3-D hull.
+    pub fn inradius(&self) -> f64 {
+        match self.scheme {
+            Scheme::Paper => {
+                let kk = self.k as i64;
+                let c = (PI / self.j as f64).cos();
+                let mut profile: Vec<(f64, f64)> = vec![(0.0, -1.0)];
+                for k in (1 - kk)..kk {
+                    let lat = (k as f64) * PI / (2.0 * kk as f64);
+                    let (cl, sl) = if k == 0 {
+                        (1.0, 0.0)
+                    } else {
+                        (lat.cos(), lat.sin())
+                    };
+                    profile.push((c * cl, sl));
+                }
+                profile.push((0.0, 1.0));
+                profile
+                    .windows(2)
+                    .map(|p| {
+                        let ((r1, z1), (r2, z2)) = (p[0], p[1]);
+                        (r1 * z2 - r2 * z1).abs() / (r2 - r1).hypot(z2 - z1)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            }
+            Scheme::GraspIt => {
+                let m = Model::SoftElliptic { mu: 1.0, mu_s: 1.0 };
+                let points: Vec<[f64; 3]> = graspit_edges(&m)
+                    .iter()
+                    .map(|e| [e[1], e[2], e[3]])
+                    .collect();
+                hull_inradius(&points)
+            }
         }
     }
 
@@ -124,7 +207,43 @@ impl Linearization {
     /// `[0, 0, +-mu_s]`), `J` points on every other ring. Every edge lies on the exact cone's
     /// boundary, so the polytope is inscribed and every nonnegative combination is exactly feasible.
     /// Order: the south pole, the rings from south to north (`j = 1..J` on each), the north pole.
+    ///
+    /// Circumscribed ([`Bound::Circumscribed`]): the same edges scaled out, so that the polytope
+    /// contains the exact section.
     pub fn edges(&self, model: &Model) -> Vec<ContactForce> {
+        let mut edges = self.inscribed_edges(model);
+        if self.bound == Bound::Circumscribed {
+            match model {
+                Model::Frictionless => {}
+                Model::Point { .. } | Model::SoftLinear { .. } => {
+                    // The ring (f_s = 0) out to the polygon whose sides touch the circle; the
+                    // bicone's poles stay.
+                    let n = if self.scheme == Scheme::GraspIt {
+                        8
+                    } else {
+                        self.j
+                    };
+                    let out = 1.0 / (PI / n as f64).cos();
+                    for e in edges.iter_mut().filter(|e| e[3] == 0.0) {
+                        e[1] *= out;
+                        e[2] *= out;
+                    }
+                }
+                Model::SoftElliptic { .. } => {
+                    let out = 1.0 / self.inradius();
+                    for e in edges.iter_mut() {
+                        e[1] *= out;
+                        e[2] *= out;
+                        e[3] *= out;
+                    }
+                }
+            }
+        }
+        edges
+    }
+
+    /// Eq. (10)'s edges, inscribed.
+    fn inscribed_edges(&self, model: &Model) -> Vec<ContactForce> {
         if self.scheme == Scheme::GraspIt {
             return graspit_edges(model);
         }
@@ -208,6 +327,43 @@ fn graspit_edges(model: &Model) -> Vec<ContactForce> {
     }
 }
 
+/// The inradius of the convex hull of `points` (the origin inside): the least distance from the
+/// origin to a plane through three of them with every point on one side. By enumeration of
+/// triples, for the few points of one contact's section (GraspIt!'s 20, or a test's).
+pub fn hull_inradius(points: &[[f64; 3]]) -> f64 {
+    let sub = |a: &[f64; 3], b: &[f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let n = points.len();
+    let mut best = f64::INFINITY;
+    for a in 0..n {
+        for b in a + 1..n {
+            for c in b + 1..n {
+                let (u, v) = (sub(&points[b], &points[a]), sub(&points[c], &points[a]));
+                let nrm = [
+                    u[1] * v[2] - u[2] * v[1],
+                    u[2] * v[0] - u[0] * v[2],
+                    u[0] * v[1] - u[1] * v[0],
+                ];
+                let len = dot(&nrm, &nrm).sqrt();
+                if len < 1e-12 {
+                    continue;
+                }
+                let nrm = nrm.map(|x| x / len);
+                let d = dot(&nrm, &points[a]);
+                let (nrm, d) = if d < 0.0 {
+                    (nrm.map(|x| -x), -d)
+                } else {
+                    (nrm, d)
+                };
+                if points.iter().all(|p| dot(&nrm, p) <= d + 1e-12) {
+                    best = best.min(d);
+                }
+            }
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -232,5 +388,136 @@ mod tests {
         // K is ignored for the linear model.
         let lin4 = Linearization::new(10, 4).expect("valid");
         assert_eq!(lin4.edges(&m), lin.edges(&m));
+    }
+
+    /// The facet planes `(n, d)` (`n . x <= d`) of the hull of `points`, by enumeration.
+    fn facets(points: &[[f64; 3]]) -> Vec<([f64; 3], f64)> {
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let mut out = Vec::new();
+        let n = points.len();
+        for a in 0..n {
+            for b in a + 1..n {
+                for c in b + 1..n {
+                    let (p, q, r) = (points[a], points[b], points[c]);
+                    let u = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+                    let v = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
+                    let m = [
+                        u[1] * v[2] - u[2] * v[1],
+                        u[2] * v[0] - u[0] * v[2],
+                        u[0] * v[1] - u[1] * v[0],
+                    ];
+                    let len = dot(&m, &m).sqrt();
+                    if len < 1e-12 {
+                        continue;
+                    }
+                    let m = m.map(|x| x / len);
+                    let d = dot(&m, &p);
+                    let (m, d) = if d < 0.0 { (m.map(|x| -x), -d) } else { (m, d) };
+                    if points.iter().all(|x| dot(&m, x) <= d + 1e-12) {
+                        out.push((m, d));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// A section's points in coordinates where the exact section is the unit ball (elliptic),
+    /// the unit bicone (linear) or the unit disc (point): `(f_o / mu, f_t / mu, f_s / mu_s)`.
+    fn normalized(edges: &[ContactForce], mu: f64, mu_s: f64) -> Vec<[f64; 3]> {
+        edges
+            .iter()
+            .map(|e| [e[1] / mu, e[2] / mu, e[3] / mu_s])
+            .collect()
+    }
+
+    #[test]
+    fn the_closed_form_inradius_is_the_hulls() {
+        for j in [3, 4, 5, 6, 8, 10, 12] {
+            for k in 1..=4 {
+                let lin = Linearization::new(j, k).expect("valid");
+                let m = Model::SoftElliptic { mu: 1.0, mu_s: 1.0 };
+                let pts = normalized(&lin.edges(&m), 1.0, 1.0);
+                let hull = hull_inradius(&pts);
+                assert!(
+                    (lin.inradius() - hull).abs() < 1e-12,
+                    "J={j} K={k}: closed form {} hull {hull}",
+                    lin.inradius()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn circumscribed_elliptic_polytopes_contain_the_ellipsoid_and_touch_it() {
+        let (mu, mu_s) = (0.3, 2.5);
+        let m = Model::SoftElliptic { mu, mu_s };
+        let lins: Vec<Linearization> = [(3, 1), (4, 2), (10, 1), (10, 3), (7, 4)]
+            .iter()
+            .map(|&(j, k)| Linearization::new(j, k).expect("valid"))
+            .chain([Linearization::graspit()])
+            .collect();
+        for lin in lins {
+            let outer = lin.circumscribed();
+            assert_eq!(outer.edges_per_contact(&m), lin.edges_per_contact(&m));
+            let pts = normalized(&outer.edges(&m), mu, mu_s);
+            let planes = facets(&pts);
+            // Containment: points of the sphere, dense in angle, satisfy every facet.
+            for a in 0..360 {
+                for b in 0..=180 {
+                    let (az, lat) = ((a as f64).to_radians(), ((b as f64) - 90.0).to_radians());
+                    let x = [az.cos() * lat.cos(), az.sin() * lat.cos(), lat.sin()];
+                    for (n, d) in &planes {
+                        let v = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
+                        assert!(v <= d + 1e-12, "{lin:?}: {x:?} outside by {}", v - d);
+                    }
+                }
+            }
+            // Tight: the nearest facet touches the sphere.
+            let rho = planes.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            assert!((rho - 1.0).abs() < 1e-12, "{lin:?}: outer inradius {rho}");
+        }
+    }
+
+    #[test]
+    fn circumscribed_rings_contain_the_circle_and_the_bicone_and_touch_them() {
+        let (mu, mu_s) = (0.5, 0.8);
+        for j in [3, 4, 5, 8, 10, 16] {
+            let lin = Linearization::new(j, 1).expect("valid").circumscribed();
+            // Point contact: every side of the polygon at distance exactly 1 from the centre.
+            let ring = normalized(&lin.edges(&Model::Point { mu }), mu, 1.0);
+            for i in 0..j {
+                let (p, q) = (ring[i], ring[(i + 1) % j]);
+                let mid = ((p[0] + q[0]) / 2.0).hypot((p[1] + q[1]) / 2.0);
+                assert!((mid - 1.0).abs() < 1e-12, "J={j}: side at {mid}");
+            }
+            // Soft-linear: the bicone |f_t| / mu + |f_s| / mu_s <= 1 inside, touching.
+            let m = Model::SoftLinear { mu, mu_s };
+            let pts = normalized(&lin.edges(&m), mu, mu_s);
+            let planes = facets(&pts);
+            for a in 0..720 {
+                for b in 0..=100 {
+                    let az = (a as f64 / 2.0).to_radians();
+                    let z = (b as f64) / 50.0 - 1.0;
+                    let r = 1.0 - z.abs();
+                    let x = [r * az.cos(), r * az.sin(), z];
+                    for (n, d) in &planes {
+                        assert!(n[0] * x[0] + n[1] * x[1] + n[2] * x[2] <= d + 1e-12);
+                    }
+                }
+            }
+            // The poles stay on the bicone; the equator's sides touch its circle.
+            assert!(pts.iter().any(|p| p == &[0.0, 0.0, 1.0]));
+        }
+    }
+
+    #[test]
+    fn circumscribed_frictionless_contacts_are_unchanged() {
+        let lin = Linearization::new(6, 2).expect("valid");
+        assert_eq!(
+            lin.circumscribed().edges(&Model::Frictionless),
+            lin.edges(&Model::Frictionless)
+        );
+        assert_eq!(lin.circumscribed().inscribed(), lin);
     }
 }

@@ -10,12 +10,16 @@
 //!    ([`Step4`]).
 //! 5. Contact forces by eq. (11).
 //!
-//! [`force_closure`] tests principle (ii) with the same LP.
+//! [`force_closure`] tests principle (ii) with the same LP. [`Bracket`] runs the method on the
+//! inscribed and the circumscribed cones ([`sfc_core::Bound`]): `s_lower <= s_exact <= s` per
+//! wrench, without the SOCP.
 
+mod bracket;
 mod closure;
 pub mod lp;
 mod method;
 
+pub use bracket::{Bracket, Bracketed, gap};
 pub use closure::{Closure, force_closure};
 pub use lp::{LpError, Outcome, PolarLp, Settings, SettingsError};
 pub use method::{Polar, Step4};

@@ -513,6 +513,101 @@ impl Chart for AccuracyVsCost<'_> {
     }
 }
 
+/// Issue 8's certificate against the truth: for every `(J, K)` cell, the certified gap
+/// `s / s_lower - 1` (no SOCP) against the true excess `s / s_exact - 1`, median and max. The
+/// law `s_lower <= s_exact` puts every point on or above the diagonal.
+#[derive(Debug, Clone)]
+pub struct BracketVsExcess<'a> {
+    /// The sweep's rows (those of `scenario`, method `polar`, are drawn).
+    pub rows: &'a [SweepRow],
+    /// The scenario drawn.
+    pub scenario: &'a str,
+}
+
+impl Chart for BracketVsExcess<'_> {
+    fn name(&self) -> &'static str {
+        "bracket-vs-excess"
+    }
+    fn size(&self) -> (u32, u32) {
+        (1500, 720)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let root = root.titled(
+            &format!(
+                "Certified gap (circumscribed cones, no SOCP) against the true excess over the exact SOCP ({} grasps, polar method): one point per (J, K)",
+                self.scenario
+            ),
+            (FONT, 22),
+        )?;
+        let rows: Vec<&SweepRow> = self
+            .rows
+            .iter()
+            .filter(|r| r.scenario == self.scenario && r.method == "polar")
+            .collect();
+        type Pick = fn(&SweepRow) -> Option<(f64, f64)>;
+        let panels: [(&str, &str, Pick); 2] = [
+            ("largest over the wrenches", "max", |r| {
+                r.excess_max.zip(r.gap_max)
+            }),
+            ("median over the wrenches", "median", |r| {
+                r.excess_median.zip(r.gap_median)
+            }),
+        ];
+        let ok = |(x, y): (f64, f64)| x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite();
+        let all: Vec<(f64, f64)> = rows
+            .iter()
+            .flat_map(|r| panels.iter().filter_map(|p| (p.2)(r)))
+            .filter(|p| ok(*p))
+            .collect();
+        let (lo, hi) = log_range(all.iter().flat_map(|p| [p.0, p.1]));
+        for (pi, (area, (title, stat, pick))) in
+            root.split_evenly((1, 2)).iter().zip(panels).enumerate()
+        {
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 20))
+                .margin(15)
+                .x_label_area_size(50)
+                .y_label_area_size(80)
+                .build_cartesian_2d((lo..hi).log_scale(), (lo..hi).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc(format!("{stat} of true excess s / s_exact - 1 [1] (log)"))
+                .y_desc(format!("{stat} of certified gap s / s_lower - 1 [1] (log)"))
+                .x_label_formatter(&sci)
+                .y_label_formatter(&sci)
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .light_line_style(BLACK.mix(0.05))
+                .draw()?;
+            let diag = BLACK.mix(0.6).stroke_width(1);
+            chart
+                .draw_series(LineSeries::new([(lo, lo), (hi, hi)], diag))?
+                .label("gap = excess (the certificate is exact)")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], diag));
+            for model in ["point", "soft-linear", "soft-elliptic"] {
+                let color = model_color(model);
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.model == model)
+                    .filter_map(|r| pick(r))
+                    .filter(|p| ok(*p))
+                    .collect();
+                chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&(x, y)| Circle::new((x, y), 4, color.mix(0.6).filled())),
+                    )?
+                    .label(format!("{model}: one cell (J, K)"))
+                    .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.6).filled()));
+            }
+            if pi == 0 {
+                legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Log-log time per solve against `ml`, per method, with the fitted slopes in the legend.
 #[derive(Debug, Clone)]
 pub struct Scaling<'a> {

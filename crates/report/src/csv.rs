@@ -33,6 +33,9 @@ pub const SWEEP_COLUMNS: &[&str] = &[
     "failures",
     "pareto_time",
     "pareto_edges",
+    "gap_median",
+    "gap_max",
+    "bracket_violations",
 ];
 
 /// `reports/scaling.csv`'s columns.
@@ -153,6 +156,9 @@ pub fn sweep(study: &Study) -> String {
                 r.failures.field(),
                 by_time[i].field(),
                 by_edges[i].field(),
+                r.gap_median.field(),
+                r.gap_max.field(),
+                r.bracket_violations.field(),
             ]
         }),
     )

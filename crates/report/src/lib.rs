@@ -63,7 +63,7 @@ pub fn write_csv(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError>
     ])
 }
 
-/// Draws the four charts into `dir` (SVG and PNG each); returns their paths.
+/// Draws the five charts into `dir` (SVG and PNG each); returns their paths.
 pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = Vec::new();
     out.extend(charts::write(&charts::Fig1 { j: 10, k: 3 }, dir)?);
@@ -84,6 +84,13 @@ pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportErr
     out.extend(charts::write(
         &charts::Scaling {
             rows: &study.scaling,
+        },
+        dir,
+    )?);
+    out.extend(charts::write(
+        &charts::BracketVsExcess {
+            rows: &study.sweep,
+            scenario: "random",
         },
         dir,
     )?);

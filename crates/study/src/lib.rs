@@ -7,10 +7,13 @@
 //! - [`scaling`]: time per solve against `ml` for every method, with log-log slopes.
 //! - [`flask`]: the paper's Fig. 3 data.
 //! - [`recommend`]: the cheapest cell per tolerance, and the Pareto front.
+//! - [`certify`]: issue 8's certified gap (inscribed and circumscribed cones, no SOCP) and the
+//!   cheapest `(J, K)` for a user's own grasp and wrenches.
 //!
 //! Timing is in-process ([`timing`]): the clock is read around solves, never around set-up, so a
 //! method's grasp-only work (its constructor) is never counted as per-wrench cost.
 
+pub mod certify;
 pub mod config;
 pub mod flask;
 pub mod methods;

@@ -9,7 +9,8 @@ use crate::stats;
 use crate::timing::{Budget, measure};
 use rayon::prelude::*;
 use sfc_core::{
-    Contact, DistributeError, Distribution, Grasp, Linearization, Scheme, Tolerance, Wrench, verify,
+    Contact, DistributeError, Distribution, Distributor as _, Grasp, Linearization, Scheme,
+    Tolerance, Wrench, verify,
 };
 use sfc_polar::Polar;
 use sfc_scenarios::generate::ModelKind;
@@ -175,12 +176,23 @@ pub struct SweepRow {
     pub solves: usize,
     /// Answers that were errors other than infeasibility, or failed [`verify`] at [`VERIFY_TOL`].
     pub failures: usize,
+    /// The certified gap `s / s_lower - 1` (issue 8: the polar method on the circumscribed cones
+    /// gives `s_lower`, no SOCP needed), over the wrenches of the accuracy pass that the
+    /// circumscribed cones balance: median (polar rows only).
+    pub gap_median: Option<f64>,
+    /// Largest (`inf` where the inscribed cones cannot balance a wrench the outer ones can).
+    pub gap_max: Option<f64>,
+    /// Wrenches where the bracket failed to hold the exact optimum, `s_lower <= s_exact <= s`,
+    /// beyond [`VERIFY_TOL`] (relative): 0 is the law.
+    pub bracket_violations: usize,
 }
 
 /// What the accuracy pass of one cell found (polar, every wrench of the set).
 #[derive(Debug, Clone, Default)]
 struct Tally {
     excess: Vec<f64>,
+    gaps: Vec<f64>,
+    bracket_violations: usize,
     infeasible: usize,
     iterations: Vec<f64>,
     step4: u64,
@@ -251,6 +263,9 @@ fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRo
         step4_corrections: tally.step4,
         solves: tally.solves,
         failures: tally.failures,
+        gap_median: cell.and(stats::median(&tally.gaps)),
+        gap_max: cell.and(stats::max(&tally.gaps)),
+        bracket_violations: tally.bracket_violations,
     }
 }
 
@@ -264,8 +279,37 @@ fn accuracy(set: &Set, exact: &Exact, cell: &Cell) -> Tally {
             continue;
         };
         let mut polar = Polar::new(grasp).warm_start(false);
+        let mut outer = Grasp::new(inst.contacts.clone(), cell.lin.circumscribed())
+            .ok()
+            .map(|g| Polar::new(g).warm_start(false));
         for (w, e) in inst.wrenches.iter().zip(ex) {
             let a = polar.distribute_checked(&inst.contacts, w);
+            // The certificate: s_lower from the circumscribed cones.
+            if let Some(outer) = outer.as_mut() {
+                let upper = match &a {
+                    Answer::Solved(d) => Some(d.s),
+                    _ => None,
+                };
+                match (outer.distribute(w), upper) {
+                    (Ok(lo), Some(s)) => {
+                        tally.gaps.push(sfc_polar::gap(s, lo.s.min(s)));
+                        if let Some(e) = e {
+                            let slack = VERIFY_TOL * e.abs().max(s.abs());
+                            if lo.s > e + slack || *e > s + slack {
+                                tally.bracket_violations += 1;
+                            }
+                        }
+                    }
+                    (Ok(_), None) if matches!(a, Answer::Infeasible) => {
+                        tally.gaps.push(f64::INFINITY)
+                    }
+                    // Certified infeasible: the exact cones must not balance it either.
+                    (Err(sfc_core::DistributeError::Infeasible), _) if e.is_some() => {
+                        tally.bracket_violations += 1;
+                    }
+                    _ => {}
+                }
+            }
             tally.add(*e, a);
         }
     }

@@ -62,6 +62,12 @@ fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
             assert!(min >= -1e-7, "{r:?}");
             assert!(r.excess_max >= r.excess_p95 && r.excess_p95 >= r.excess_median);
             assert!(r.time_median_ns.is_some_and(|t| t > 0.0), "{r:?}");
+            // Issue 8: the certificate holds the exact optimum and bounds the true excess.
+            assert_eq!(r.bracket_violations, 0, "{r:?}");
+            if r.method == "polar" {
+                let (g, e) = (r.gap_max.expect("gap"), r.excess_max.expect("excess"));
+                assert!(g >= e - 1e-6, "gap {g} below excess {e}: {r:?}");
+            }
         } else {
             assert!(r.j.is_none() && r.excess_p95.is_none());
         }
@@ -152,6 +158,9 @@ fn row(j: usize, edges: usize, p95: f64, time: f64) -> SweepRow {
         step4_corrections: 0,
         solves: 10,
         failures: 0,
+        gap_median: Some(p95),
+        gap_max: Some(p95 * 3.0),
+        bracket_violations: 0,
     }
 }
 
