@@ -430,12 +430,12 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
     // 6. The certificate.
     let _ = writeln!(
         o,
-        "## 6. How tight is the certificate? Certified gap against true excess
-
-         The polar method on the circumscribed cones gives `s_lower <= s_exact` without the SOCP; the certified gap          `s / s_lower - 1` bounds the true excess `s / s_exact - 1` from above. Per model, over the paper's grid          (polar rows of `sweep.csv`): the ratio gap / excess of each cell's largest values (median over cells, and its range),          and the cells where the bracket failed to hold the exact optimum (`bracket_violations`, the law says 0):
-
-         | scenario | model | cells | gap_max / excess_max: median | range | gap at the paper's J = 10, K = 1 (max) | true excess there (max) | bracket violations |
-|---|---|---|---|---|---|---|---|"
+        "## 6. How tight is the certificate? Certified gap against true excess\n\n\
+         The polar method on the circumscribed cones gives `s_lower <= s_exact` without the SOCP; the certified gap \
+         `s / s_lower - 1` bounds the true excess `s / s_exact - 1` from above. Per model, over the paper's grid \
+         (polar rows of `sweep.csv`): the ratio gap / excess of each cell's largest values (median over cells, and its range), \
+         and the wrenches where the bracket failed to hold the exact optimum (`bracket_violations`, the law says 0):\n\n\
+         | scenario | model | cells | gap_max / excess_max: median | range | gap at the paper's J = 10, K = 1 (max) | true excess there (max) | bracket violations |\n|---|---|---|---|---|---|---|---|"
     );
     for scenario in ["flask", "random"] {
         for model in ["point", "soft-linear", "soft-elliptic"] {

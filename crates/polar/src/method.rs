@@ -173,12 +173,17 @@ const REFINE_TOL: f64 = 1e-13;
 /// when the primal simplex cannot repair it: its `s` is then within this fraction of the optimum.
 const GAP_TOL: f64 = 1e-7;
 
+/// ... and to this relative to `|c|` alone (looser: where forces dwarf the wrench, round-off of
+/// the terms is this large; a solve that meets both costs no refinement step).
+const PLAIN_TOL: f64 = 1e-11;
+
 /// After refinement the rows must hold to this (same measure), or the answer is not returned:
 /// a `Failed` status, never forces that do not balance the wrench.
 const RESIDUAL_TOL: f64 = 1e-7;
 
-/// The larger of `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_i |sum_{j of contact i} lambda_j w_j|_1)`
-/// and `|c - sum_j lambda_j w_j|_1 / (|c|_1 + 1e-5 sum_j lambda_j |w_j|_1)`, and the residual vector: the terms are summed per contact, as `verify` weighs them, so that edges of
+/// The residual vector; the larger of `|c - sum_j lambda_j w_j|_1 / (|c|_1 + sum_i |sum_{j of
+/// contact i} lambda_j w_j|_1)` and `|c - sum_j lambda_j w_j|_1 / (|c|_1 + 1e-5 sum_j lambda_j
+/// |w_j|_1)` (what the residual check demands); and the first alone (what refinement aims at): the terms are summed per contact, as `verify` weighs them, so that edges of
 /// one contact that cancel (a friction coefficient of 6e8: found by the fuzzer) do not make the
 /// residual look small. `sums` is a reused buffer.
 fn residual(
@@ -187,7 +192,7 @@ fn residual(
     lp: &PolarLp,
     grasp: &Grasp,
     sums: &mut Vec<(usize, V6)>,
-) -> (V6, f64) {
+) -> (V6, f64, f64) {
     let mut r = *c;
     sums.clear();
     for &(j, l) in lambda {
@@ -221,9 +226,11 @@ fn residual(
     // wrench, the first alone let a wrong face's forces miss the wrench by 6e-6 of its size
     // (robustness soak, seeds 249849, 179719).
     let strict = cabs + 1e-5 * terms;
+    let contact = rabs / size.max(f64::MIN_POSITIVE);
     (
         r,
-        (rabs / size.max(f64::MIN_POSITIVE)).max(rabs / strict.max(f64::MIN_POSITIVE)),
+        contact.max(rabs / strict.max(f64::MIN_POSITIVE)),
+        contact,
     )
 }
 
@@ -233,7 +240,8 @@ impl Polar {
     /// only if the residual falls. Cheap when not needed: one residual, six dot products.
     /// Returns the final relative residual.
     fn refine(&mut self, c: &V6) -> f64 {
-        let (mut r, mut rel) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
+        let (mut r, mut rel, mut contact) =
+            residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
         let cabs = c
             .iter()
             .map(|x| x.abs())
@@ -244,7 +252,7 @@ impl Polar {
             // Both measures: relative to the terms (what the residual check demands) and to
             // |c| alone, for where the terms are 1e5 times the wrench (coincident contacts) and a
             // residual small beside them still moves s by 1e-6 (robustness soak, seed 171557).
-            if (rel <= REFINE_TOL && plain(&r) <= REFINE_TOL) || self.lambda.is_empty() {
+            if (contact <= REFINE_TOL && plain(&r) <= PLAIN_TOL) || self.lambda.is_empty() {
                 break;
             }
             let cols: Vec<usize> = self.lambda.iter().map(|&(j, _)| j).collect();
@@ -259,13 +267,14 @@ impl Polar {
                 .zip(delta.iter())
                 .map(|(&(j, l), d)| (j, (l + d).max(0.0)))
                 .collect();
-            let (r2, rel2) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
+            let (r2, rel2, contact2) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
             if plain(&r2) >= plain(&r) {
                 break;
             }
             self.lambda = trial;
             r = r2;
             rel = rel2;
+            contact = contact2;
         }
         rel
     }
@@ -285,8 +294,8 @@ impl Polar {
             .filter(|(_, l)| *l > 0.0)
             .map(|(&j, l)| (j, l))
             .collect();
-        let (_, before) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
-        let (_, after) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
+        let (_, before, _) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
+        let (_, after, _) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
         if after < before {
             self.lambda = trial;
             after
@@ -319,7 +328,7 @@ impl Polar {
         let s: f64 = self.lambda.iter().map(|(_, l)| l).sum();
         let u = *self.lp.u();
         let cu: f64 = c.iter().zip(&u).map(|(a, b)| a * b).sum();
-        if s - cu <= 1e-9 * s.abs() {
+        if s - cu <= 1e-8 * s.abs() {
             return;
         }
         let tight = self.lp.settings_face_tol().max(self.lp.round_off());
@@ -338,7 +347,7 @@ impl Polar {
             .filter(|(_, l)| *l > 0.0)
             .map(|(&j, l)| (j, l))
             .collect();
-        let (_, rel) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
+        let (_, rel, _) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
         let s2: f64 = trial.iter().map(|(_, l)| l).sum();
         if rel <= RESIDUAL_TOL && s2 < s {
             self.lambda = trial;
