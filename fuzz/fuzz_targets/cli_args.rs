@@ -22,6 +22,19 @@ fuzz_target!(|data: &[u8]| {
     }) {
         return;
     }
+    // `recommend` searches a grid of up to 1024 edges per contact by default: valid, but
+    // seconds per input. The fuzzer gets a small grid unless it names the limits itself.
+    let mut words = words;
+    if words.contains(&"recommend") {
+        if words.iter().any(|w| w.parse::<f64>().is_ok_and(|x| x.abs() > 64.0)) {
+            return;
+        }
+        for (flag, value) in [("--max-edges", "24"), ("--j-max", "8"), ("--k-max", "2")] {
+            if !words.contains(&flag) {
+                words.extend([flag, value]);
+            }
+        }
+    }
     let mut input = stdin;
     let out = sfc_cli::run(std::iter::once("sfc").chain(words.iter().copied()), &mut input);
     assert!(out.code <= 2, "exit {}", out.code);

@@ -18,7 +18,9 @@ pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};
-pub use linearization::{Bound, Linearization, MAX_EDGES_PER_CONTACT, Scheme, hull_inradius};
+pub use linearization::{
+    Bound, Linearization, MAX_EDGES_PER_CONTACT, Scheme, hull_facets, hull_inradius,
+};
 pub use nnls::{CONE_TOL, Nnls, nnls};
 pub use rowspace::{MAX_AMPLIFICATION, ReducedRhs, RowSpace};
 pub use verify::{Report, Tolerance, VerifyError, verify};

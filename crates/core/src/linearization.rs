@@ -327,14 +327,14 @@ fn graspit_edges(model: &Model) -> Vec<ContactForce> {
     }
 }
 
-/// The inradius of the convex hull of `points` (the origin inside): the least distance from the
-/// origin to a plane through three of them with every point on one side. By enumeration of
-/// triples, for the few points of one contact's section (GraspIt!'s 20, or a test's).
-pub fn hull_inradius(points: &[[f64; 3]]) -> f64 {
+/// The facet planes `(n, d)`, `n . x <= d` with `|n| = 1`, of the convex hull of `points` (the
+/// origin inside): the planes through three of them with every point on one side, by enumeration
+/// of triples, for the few points of one contact's section (GraspIt!'s 20, or a test's).
+pub fn hull_facets(points: &[[f64; 3]]) -> Vec<([f64; 3], f64)> {
     let sub = |a: &[f64; 3], b: &[f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let n = points.len();
-    let mut best = f64::INFINITY;
+    let mut out = Vec::new();
     for a in 0..n {
         for b in a + 1..n {
             for c in b + 1..n {
@@ -356,12 +356,21 @@ pub fn hull_inradius(points: &[[f64; 3]]) -> f64 {
                     (nrm, d)
                 };
                 if points.iter().all(|p| dot(&nrm, p) <= d + 1e-12) {
-                    best = best.min(d);
+                    out.push((nrm, d));
                 }
             }
         }
     }
-    best
+    out
+}
+
+/// The inradius of the convex hull of `points` (the origin inside): the least distance from the
+/// origin to a facet plane ([`hull_facets`]).
+pub fn hull_inradius(points: &[[f64; 3]]) -> f64 {
+    hull_facets(points)
+        .iter()
+        .map(|f| f.1)
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]
@@ -388,38 +397,6 @@ mod tests {
         // K is ignored for the linear model.
         let lin4 = Linearization::new(10, 4).expect("valid");
         assert_eq!(lin4.edges(&m), lin.edges(&m));
-    }
-
-    /// The facet planes `(n, d)` (`n . x <= d`) of the hull of `points`, by enumeration.
-    fn facets(points: &[[f64; 3]]) -> Vec<([f64; 3], f64)> {
-        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let mut out = Vec::new();
-        let n = points.len();
-        for a in 0..n {
-            for b in a + 1..n {
-                for c in b + 1..n {
-                    let (p, q, r) = (points[a], points[b], points[c]);
-                    let u = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
-                    let v = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
-                    let m = [
-                        u[1] * v[2] - u[2] * v[1],
-                        u[2] * v[0] - u[0] * v[2],
-                        u[0] * v[1] - u[1] * v[0],
-                    ];
-                    let len = dot(&m, &m).sqrt();
-                    if len < 1e-12 {
-                        continue;
-                    }
-                    let m = m.map(|x| x / len);
-                    let d = dot(&m, &p);
-                    let (m, d) = if d < 0.0 { (m.map(|x| -x), -d) } else { (m, d) };
-                    if points.iter().all(|x| dot(&m, x) <= d + 1e-12) {
-                        out.push((m, d));
-                    }
-                }
-            }
-        }
-        out
     }
 
     /// A section's points in coordinates where the exact section is the unit ball (elliptic),
@@ -461,7 +438,7 @@ mod tests {
             let outer = lin.circumscribed();
             assert_eq!(outer.edges_per_contact(&m), lin.edges_per_contact(&m));
             let pts = normalized(&outer.edges(&m), mu, mu_s);
-            let planes = facets(&pts);
+            let planes = hull_facets(&pts);
             // Containment: points of the sphere, dense in angle, satisfy every facet.
             for a in 0..360 {
                 for b in 0..=180 {
@@ -494,7 +471,7 @@ mod tests {
             // Soft-linear: the bicone |f_t| / mu + |f_s| / mu_s <= 1 inside, touching.
             let m = Model::SoftLinear { mu, mu_s };
             let pts = normalized(&lin.edges(&m), mu, mu_s);
-            let planes = facets(&pts);
+            let planes = hull_facets(&pts);
             for a in 0..720 {
                 for b in 0..=100 {
                     let az = (a as f64 / 2.0).to_radians();

@@ -286,14 +286,7 @@ impl Polar {
     /// optimal (`1^T lambda = u_b^T c`). Kept if its residual is smaller; returns the residual.
     fn on_face(&mut self, c: &V6) -> f64 {
         let face = self.lp.face().to_vec();
-        let cols: Vec<Vec<f64>> = face.iter().map(|&j| self.lp.column(j).to_vec()).collect();
-        let sol = sfc_core::nnls(&cols, c);
-        let trial: Vec<(usize, f64)> = face
-            .iter()
-            .zip(sol.x)
-            .filter(|(_, l)| *l > 0.0)
-            .map(|(&j, l)| (j, l))
-            .collect();
+        let trial = self.nnls_on(&face, c);
         let (_, before, _) = residual(c, &self.lambda, &self.lp, &self.grasp, &mut self.sums);
         let (_, after, _) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
         if after < before {
@@ -339,19 +332,24 @@ impl Polar {
             .into_iter()
             .filter(|&j| self.lp.slack(j) <= tight)
             .collect();
-        let cols: Vec<Vec<f64>> = face.iter().map(|&j| self.lp.column(j).to_vec()).collect();
-        let sol = sfc_core::nnls(&cols, c);
-        let trial: Vec<(usize, f64)> = face
-            .iter()
-            .zip(sol.x)
-            .filter(|(_, l)| *l > 0.0)
-            .map(|(&j, l)| (j, l))
-            .collect();
+        let trial = self.nnls_on(&face, c);
         let (_, rel, _) = residual(c, &trial, &self.lp, &self.grasp, &mut self.sums);
         let s2: f64 = trial.iter().map(|(_, l)| l).sum();
         if rel <= RESIDUAL_TOL && s2 < s {
             self.lambda = trial;
         }
+    }
+
+    /// `lambda >= 0` on the columns `face` by nonnegative least squares ([`sfc_core::nnls`]),
+    /// as `(column, lambda)` pairs with `lambda > 0`.
+    fn nnls_on(&self, face: &[usize], c: &V6) -> Vec<(usize, f64)> {
+        let cols: Vec<Vec<f64>> = face.iter().map(|&j| self.lp.column(j).to_vec()).collect();
+        let sol = sfc_core::nnls(&cols, c);
+        face.iter()
+            .zip(sol.x)
+            .filter(|(_, l)| *l > 0.0)
+            .map(|(&j, l)| (j, l))
+            .collect()
     }
 
     fn failed(&self, detail: String) -> DistributeError {

@@ -77,6 +77,17 @@ struct Part {
     out: Vec<Disagreement>,
 }
 
+impl Part {
+    fn merge(&mut self, p: Part) {
+        self.n += p.n;
+        self.opt += p.opt;
+        self.inf += p.inf;
+        self.conditioned += p.conditioned;
+        self.kappa_max = self.kappa_max.max(p.kappa_max);
+        self.out.extend(p.out);
+    }
+}
+
 fn one(seed: u64, backend: &str) -> Part {
     let mut out = Vec::new();
     let (mut n, mut opt, mut inf, mut conditioned, mut kappa_max) = (0, 0, 0, 0, 0.0_f64);
@@ -179,13 +190,7 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
             let end = (s + chunk).min(first + cases);
             let mut acc = Part::default();
             for seed in s..end {
-                let p = one(seed, backend);
-                acc.n += p.n;
-                acc.opt += p.opt;
-                acc.inf += p.inf;
-                acc.conditioned += p.conditioned;
-                acc.kappa_max = acc.kappa_max.max(p.kappa_max);
-                acc.out.extend(p.out);
+                acc.merge(one(seed, backend));
                 progress.tick();
             }
             acc
@@ -195,14 +200,16 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
         cases,
         ..SoakReport::default()
     };
+    let mut all = Part::default();
     for p in parts {
-        report.wrenches += p.n;
-        report.optimal += p.opt;
-        report.infeasible += p.inf;
-        report.conditioned += p.conditioned;
-        report.kappa_max = report.kappa_max.max(p.kappa_max);
-        report.disagreements.extend(p.out);
+        all.merge(p);
     }
+    report.wrenches = all.n;
+    report.optimal = all.opt;
+    report.infeasible = all.inf;
+    report.conditioned = all.conditioned;
+    report.kappa_max = all.kappa_max;
+    report.disagreements = all.out;
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report
 }
