@@ -66,6 +66,8 @@ pub fn gap(s: f64, s_lower: f64) -> f64 {
 pub struct Bracket {
     inner: Polar,
     outer: Polar,
+    /// Time of the last inscribed solve (ns): the method's own cost, without the bound's.
+    inner_ns: f64,
 }
 
 impl Bracket {
@@ -76,12 +78,14 @@ impl Bracket {
         Ok(Bracket {
             inner: Polar::new(inner),
             outer: Polar::new(outer),
+            inner_ns: 0.0,
         })
     }
 
-    /// The inscribed method (for timing it alone).
-    pub fn inner_mut(&mut self) -> &mut Polar {
-        &mut self.inner
+    /// How long the last [`Bracket::bracket`]'s inscribed solve took (ns, one clock reading
+    /// around that solve alone): what the method costs without the certificate.
+    pub fn last_inner_ns(&self) -> f64 {
+        self.inner_ns
     }
 
     /// One wrench through both. Errors other than "cannot be balanced" are passed on.
@@ -91,7 +95,10 @@ impl Bracket {
             Err(DistributeError::Infeasible) => None,
             Err(e) => return Err(e),
         };
-        let inner = match self.inner.distribute(w_ext) {
+        let start = std::time::Instant::now();
+        let inner = self.inner.distribute(w_ext);
+        self.inner_ns = start.elapsed().as_nanos() as f64;
+        let inner = match inner {
             Ok(d) => Some(d),
             Err(DistributeError::Infeasible) => None,
             Err(e) => return Err(e),

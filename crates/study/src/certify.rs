@@ -7,7 +7,6 @@
 
 use sfc_core::{Contact, DistributeError, Distributor, Linearization, Model, Wrench};
 use sfc_polar::{Bracket, Bracketed};
-use std::time::Instant;
 use thiserror::Error;
 
 /// The grid searched: `3 <= J <= j_max`, `1 <= K <= k_max` (`K` only where a contact is
@@ -154,10 +153,8 @@ pub fn evaluate(
             };
             *x = x.max(e);
         }
-        // The time of the method itself (inscribed, warm), alone.
-        let start = Instant::now();
-        let _ = bracket.inner_mut().distribute(w);
-        times.push(start.elapsed().as_nanos() as f64);
+        // The time of the method itself (inscribed, warm), without the bound's solve.
+        times.push(bracket.last_inner_ns());
     }
     times.sort_by(f64::total_cmp);
     let edges_per_contact = contacts
