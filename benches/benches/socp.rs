@@ -1,30 +1,50 @@
-//! The exact SOCP on clarabel, on the same inputs as `polar.rs` (the flask and the scaling
-//! family's grasps; the SOCP has no `J` or `K`, so its cost depends on `m` only).
+//! The exact problem on both backends, native and clarabel, on the same inputs as `polar.rs`
+//! (the flask in both soft models, and the scaling family's grasps; the exact problem has no `J`
+//! or `K`, so its cost depends on `m` only).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sfc_benches::{SCALING, bench_checked, paper_flask, scaling_case};
-use sfc_core::{Distributor, Tolerance};
-use sfc_socp::Socp;
+use sfc_benches::{SCALING, bench_checked, flask_case, scaling_case};
+use sfc_core::{Distributor, Model, Tolerance};
+
+/// The exact methods by name (`socp` is the native backend, as the study names it).
+fn methods(contacts: &[sfc_core::Contact]) -> Vec<(&'static str, Box<dyn Distributor>)> {
+    sfc_socp::BACKENDS
+        .iter()
+        .map(|b| {
+            let name = if *b == "native" { "socp" } else { "socp-clarabel" };
+            let m = sfc_socp::backend(b, contacts.to_vec())
+                .expect("a backend")
+                .expect("builds");
+            (name, m)
+        })
+        .collect()
+}
 
 fn flask(c: &mut Criterion) {
-    let (g, wrenches) = paper_flask();
-    let mut m = Socp::new(g.contacts().to_vec()).expect("builds");
-    // The expected answer: below the linearized 15.693 at t = 0, and verify() on every point
-    // in bench_checked.
-    let s0 = m.distribute(&wrenches[0]).expect("force-closure").s;
-    assert!(s0 < 15.693 && s0 > 14.0, "s(0) = {s0}");
-    let mut group = c.benchmark_group("flask-J10-K1");
-    group.sample_size(10);
-    let id = BenchmarkId::from_parameter("socp");
-    bench_checked(
-        &mut group,
-        id,
-        &mut m,
-        &g,
-        &wrenches,
-        Tolerance::uniform(1e-7),
-    );
-    group.finish();
+    for (model, group) in [
+        (Model::SoftLinear { mu: 0.2, mu_s: 0.4 }, "flask-J10-K1"),
+        (Model::SoftElliptic { mu: 0.2, mu_s: 0.4 }, "flask-elliptic"),
+    ] {
+        let (g, wrenches) = flask_case(model, 10, 1);
+        let mut group = c.benchmark_group(group);
+        group.sample_size(10);
+        for (name, mut m) in methods(g.contacts()) {
+            // The expected answer: below the linearized 15.693 at t = 0 (soft-linear), and
+            // verify() on every point in bench_checked.
+            let s0 = m.distribute(&wrenches[0]).expect("force-closure").s;
+            assert!(s0 < 15.693 && s0 > 14.0, "{name}: s(0) = {s0}");
+            let id = BenchmarkId::from_parameter(name);
+            bench_checked(
+                &mut group,
+                id,
+                m.as_mut(),
+                &g,
+                &wrenches,
+                Tolerance::uniform(1e-7),
+            );
+        }
+        group.finish();
+    }
 }
 
 fn scaling(c: &mut Criterion) {
@@ -32,16 +52,17 @@ fn scaling(c: &mut Criterion) {
     group.sample_size(10);
     for case in SCALING {
         let (g, wrenches) = scaling_case(case);
-        let mut m = Socp::new(g.contacts().to_vec()).expect("builds");
-        let id = BenchmarkId::new("socp", case.label());
-        bench_checked(
-            &mut group,
-            id,
-            &mut m,
-            &g,
-            &wrenches,
-            Tolerance::uniform(1e-7),
-        );
+        for (name, mut m) in methods(g.contacts()) {
+            let id = BenchmarkId::new(name, case.label());
+            bench_checked(
+                &mut group,
+                id,
+                m.as_mut(),
+                &g,
+                &wrenches,
+                Tolerance::uniform(1e-7),
+            );
+        }
     }
     group.finish();
 }

@@ -58,8 +58,9 @@ enum Command {
         /// The method.
         #[arg(long, value_enum)]
         method: Method,
-        /// The method's solver backend (l1lp only): microlp (default), clarabel, highs (with the
-        /// cargo feature `highs`).
+        /// The method's solver backend: for l1lp microlp (default), clarabel, highs (with the
+        /// cargo feature `highs`); for socp native (default, the structure-exploiting interior
+        /// point) or clarabel.
         #[arg(long)]
         backend: Option<String>,
         #[command(flatten)]
@@ -284,14 +285,15 @@ fn method_for(g: Grasp, a: &SolveArgs) -> Result<Box<dyn Distributor>, Failure> 
             }
         }
         Method::Socp => {
-            if let Some(b) = &a.backend {
-                return Err(input(format!(
-                    "--backend: the socp method has one solver, clarabel (got `{b}`)"
-                )));
+            let name = a.backend.as_deref().unwrap_or(sfc_socp::BACKENDS[0]);
+            match sfc_socp::backend(name, g.contacts().to_vec()) {
+                Some(Ok(m)) => Ok(m),
+                Some(Err(e)) => Err(Failure::Internal(format!("socp-{name}: {e}"))),
+                None => Err(input(format!(
+                    "--backend: `{name}` is not a backend of the socp method; available: {}",
+                    sfc_socp::BACKENDS.join(", ")
+                ))),
             }
-            sfc_socp::Socp::new(g.contacts().to_vec())
-                .map(|m| Box::new(m) as Box<dyn Distributor>)
-                .map_err(|e| Failure::Internal(format!("socp: {e}")))
         }
     }
 }

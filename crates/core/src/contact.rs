@@ -151,6 +151,26 @@ impl Model {
         }
     }
 
+    /// The load `g_n + h(g_o, g_t, g_s)` of the polar constraint of the exact cone, for
+    /// `g = G_i^T u` (eq. 22-24 with the exact cones in place of the linearized ones): `h` is the
+    /// support function of the exact section at `f_n = 1` (eq. 7, 8), so `u` lies in the exact
+    /// polar set when every contact's load is at most 1, and `f^T g <= f_n * load` for every `f`
+    /// in the cone.
+    /// - soft-linear (5): `h = max(mu |(g_o, g_t)|, mu_s |g_s|)`;
+    /// - soft-elliptic (6): `h = sqrt(mu^2 (g_o^2 + g_t^2) + mu_s'^2 g_s^2)`;
+    /// - point: `h = mu |(g_o, g_t)|`;
+    /// - frictionless: `h = 0`.
+    pub fn polar_load(&self, g: &[f64; 4]) -> f64 {
+        let [g_n, g_o, g_t, g_s] = *g;
+        let tangential = g_o.hypot(g_t);
+        g_n + match *self {
+            Model::Frictionless => 0.0,
+            Model::Point { mu } => mu * tangential,
+            Model::SoftLinear { mu, mu_s } => (mu * tangential).max(mu_s * g_s.abs()),
+            Model::SoftElliptic { mu, mu_s } => (mu * tangential).hypot(mu_s * g_s),
+        }
+    }
+
     /// The size of `f` in units of normal force: `|f_n|` plus the friction components divided by
     /// their coefficients. Scale for the tolerance of [`Model::contains`].
     pub fn force_scale(&self, f: &ContactForce) -> f64 {
@@ -281,6 +301,17 @@ impl Contact {
         }
         g.fixed_view_mut::<3, 1>(3, 3).copy_from(&self.normal);
         g
+    }
+
+    /// `G_i^T u`: the wrench `u` (dual units, 1/N and 1/(N mm)) seen in the contact's frame,
+    /// `[n . u_f + (r x n) . u_m, o . u_f + (r x o) . u_m, t . u_f + (r x t) . u_m, n . u_m]`.
+    pub fn dual(&self, u: &[f64; 6]) -> [f64; 4] {
+        let uf = Vec3::new(u[0], u[1], u[2]);
+        let um = Vec3::new(u[3], u[4], u[5]);
+        // (r x d) . u_m = d . (u_m x r)
+        let arm = um.cross(&self.position);
+        let g = |d: &Vec3| d.dot(&uf) + d.dot(&arm);
+        [g(&self.normal), g(&self.o), g(&self.t), self.normal.dot(&um)]
     }
 
     /// `w_i = G_i f_i` without forming `G_i`: the wrench `[force; moment]` this contact applies
@@ -427,6 +458,58 @@ mod tests {
         let via_g = c.grasp_matrix() * nalgebra::Vector4::from(f);
         for i in 0..6 {
             assert!((direct[i] - via_g[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn dual_is_the_transposed_grasp_matrix_and_the_load_bounds_every_cone_force() {
+        let model = Model::soft_linear(0.3, 2.0).expect("valid");
+        let c = Contact::new(
+            Vec3::new(16.0, -3.0, 105.0),
+            Vec3::new(-1.0, 0.2, 0.0),
+            Some(Vec3::z()),
+            model,
+        )
+        .expect("valid");
+        let u = [0.3, -0.1, 0.7, 0.01, -0.02, 0.005];
+        let g = c.dual(&u);
+        let gt = c.grasp_matrix().transpose() * nalgebra::Vector6::from(u);
+        for k in 0..4 {
+            assert!((g[k] - gt[k]).abs() < 1e-12);
+        }
+        // Support property: f . g <= f_n load(g) for f on the boundary of each exact cone, with
+        // equality somewhere (the load is the least such bound).
+        for model in [
+            Model::Frictionless,
+            Model::point(0.4).expect("valid"),
+            model,
+            Model::soft_elliptic(0.3, 2.0).expect("valid"),
+        ] {
+            let load = model.polar_load(&g);
+            let mut best = f64::NEG_INFINITY;
+            for i in 0..720 {
+                let a = i as f64 * std::f64::consts::TAU / 720.0;
+                for j in 0..=200 {
+                    let b = j as f64 / 100.0 - 1.0;
+                    let (mu, mu_s) = (model.mu().unwrap_or(0.0), model.mu_s().unwrap_or(0.0));
+                    let f = match model {
+                        Model::SoftLinear { .. } => {
+                            let w = 1.0 - b.abs();
+                            [1.0, w * mu * a.cos(), w * mu * a.sin(), b * mu_s]
+                        }
+                        Model::SoftElliptic { .. } => {
+                            let w = (1.0 - b * b).sqrt();
+                            [1.0, w * mu * a.cos(), w * mu * a.sin(), b * mu_s]
+                        }
+                        _ => [1.0, mu * a.cos(), mu * a.sin(), 0.0],
+                    };
+                    assert!(model.cone_margin(&f) > -1e-12);
+                    let fg: f64 = (0..4).map(|k| f[k] * g[k]).sum();
+                    assert!(fg <= load + 1e-12, "{model:?}: {fg} > {load}");
+                    best = best.max(fg);
+                }
+            }
+            assert!(best >= load - 1e-4, "{model:?}: {best} < {load}");
         }
     }
 }

@@ -2,295 +2,55 @@
 //! friction models, no `J` or `K`:
 //!
 //! ```text
-//! minimize sum_i f_in  subject to  sum_i G_i f_i = -w_ext  (eq. 2-4),  f_i in its exact cone
+//! minimize sum_i f_in  subject to  sum_i G_i f_i = -w_ext  (eq. 2-4),  f_i in its exact cone (eq. 5, 6)
 //! ```
 //!
-//! on clarabel's interior-point method, in its form `A x + z = b`, `z` in a product of cones:
-//! - soft-elliptic (6): `(f_n, f_o / mu, f_t / mu, f_s / mu_s')` in a 4-D second-order cone;
-//! - soft-linear (5): two auxiliaries `a, b` with `f_n - a - b >= 0`, `(a, f_o / mu, f_t / mu)` in a
-//!   3-D second-order cone and `b +- f_s / mu_s >= 0`;
-//! - hard finger: `(mu f_n, f_o, f_t)` in a 3-D second-order cone;
-//! - frictionless: `f_n >= 0`.
+//! Two backends, each a [`Distributor`] built once per grasp:
+//! - [`Native`] (the default): the problem's dual in its six variables `u`, LP (24) with the
+//!   exact cones' polar sets, on an interior-point method written for that shape (a 6 x 6 Newton
+//!   system per iteration, assembled in O(m)). Every answer carries its certificate: an optimum
+//!   stops only when a `u` in the exact polar set is within [`GAP_TOL`] of the forces' `s`, and
+//!   "cannot be balanced" only with a `u` whose objective exceeds the amplification limit.
+//! - [`Clarabel`]: the primal problem on clarabel, a general conic solver; the independent
+//!   reference the native backend is checked against.
 //!
-//! The problem data and the solver (with its symbolic factorization) are built once per grasp;
-//! per wrench only `b` changes, replaced in place (`update_b`, which needs presolve off).
-//! The equality rows are scaled by the grasp's characteristic length and rotated onto their row
-//! space, so a rank-deficient grasp (frictionless fingers on a sphere) poses no redundant rows.
+//! ```
+//! use sfc_core::{Contact, Distributor, Model, Vec3, Wrench};
+//! use sfc_socp::Native;
+//!
+//! // Two soft fingers squeeze a body and lift 3 N: friction alone holds it, s = 3 / mu.
+//! let model = Model::soft_elliptic(0.5, 2.0)?;
+//! let contacts = vec![
+//!     Contact::new(Vec3::new(20.0, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0), None, model)?,
+//!     Contact::new(Vec3::new(-20.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), None, model)?,
+//! ];
+//! let mut exact = Native::new(contacts);
+//! let d = exact.distribute(&Wrench::new(0.0, 0.0, -3.0, 0.0, 0.0, 0.0))?;
+//! assert!((d.s - 6.0).abs() < 1e-8 * 6.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! [`Distributor`]: sfc_core::Distributor
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
-    SecondOrderConeT, SolverStatus, SupportedConeT, ZeroConeT,
-};
-use sfc_core::{
-    Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, Model, RowSpace,
-    Wrench,
-};
+mod clarabel;
+mod native;
 
-/// The gap and feasibility tolerances handed to clarabel. The relative accuracy of `s` that this
-/// method promises, and that its tests check, is `100 * SOCP_TOL`.
-pub const SOCP_TOL: f64 = 1e-10;
+pub use clarabel::{Clarabel, SOCP_TOL};
+pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native};
 
-/// The exact SOCP of one grasp, as a [`Distributor`].
-pub struct Socp {
+use sfc_core::{Contact, DistributeError, Distributor};
+
+/// The backends, by name; the first is the default.
+pub const BACKENDS: &[&str] = &["native", "clarabel"];
+
+/// The exact method on the backend `name` (`native` or `clarabel`); `None` for another name.
+pub fn backend(
+    name: &str,
     contacts: Vec<Contact>,
-    /// Offset of contact `i`'s force in `x`; its dimension is the model's.
-    offsets: Vec<usize>,
-    space: RowSpace,
-    solver: Option<DefaultSolver<f64>>,
-    b: Vec<f64>,
-}
-
-impl std::fmt::Debug for Socp {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Socp")
-            .field("contacts", &self.contacts.len())
-            .finish()
-    }
-}
-
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: "socp".to_string(),
-        detail: detail.into(),
-    }
-}
-
-fn settings() -> DefaultSettings<f64> {
-    DefaultSettingsBuilder::default()
-        .verbose(false)
-        .presolve_enable(false)
-        .tol_gap_abs(SOCP_TOL)
-        .tol_gap_rel(SOCP_TOL)
-        .tol_feas(SOCP_TOL)
-        .max_iter(200)
-        .build()
-        .unwrap_or_default()
-}
-
-/// A sparse matrix built row block by row block: `(row, column, value)` triplets.
-#[derive(Default)]
-struct Triplets {
-    entries: Vec<(usize, usize, f64)>,
-    rows: usize,
-}
-
-impl Triplets {
-    fn push(&mut self, row: usize, col: usize, v: f64) {
-        if v != 0.0 {
-            self.entries.push((row, col, v));
-        }
-    }
-    fn to_csc(&self, ncols: usize) -> CscMatrix<f64> {
-        let mut sorted = self.entries.clone();
-        sorted.sort_by_key(|&(r, c, _)| (c, r));
-        let mut colptr = vec![0usize; ncols + 1];
-        for &(_, c, _) in &sorted {
-            colptr[c + 1] += 1;
-        }
-        for c in 0..ncols {
-            colptr[c + 1] += colptr[c];
-        }
-        let rowval = sorted.iter().map(|e| e.0).collect();
-        let nzval = sorted.iter().map(|e| e.2).collect();
-        CscMatrix::new(self.rows, ncols, colptr, rowval, nzval)
-    }
-}
-
-impl Socp {
-    /// The SOCP for a grasp of `contacts`; builds the solver once.
-    pub fn new(contacts: Vec<Contact>) -> Result<Self, DistributeError> {
-        // Variables: each contact's force, then the soft-linear auxiliaries (a, b).
-        let mut offsets = Vec::with_capacity(contacts.len());
-        let mut nvar = 0;
-        for c in &contacts {
-            offsets.push(nvar);
-            nvar += c.model().dim();
-        }
-        let mut aux = Vec::with_capacity(contacts.len());
-        for c in &contacts {
-            if matches!(c.model(), Model::SoftLinear { .. }) {
-                aux.push(Some(nvar));
-                nvar += 2;
-            } else {
-                aux.push(None);
-            }
-        }
-        // The equality rows D [G_1 ... G_m], rotated onto their row space if rank-deficient.
-        let mut gcols: Vec<(usize, [f64; 6])> = Vec::new();
-        for (c, &off) in contacts.iter().zip(&offsets) {
-            let g = c.grasp_matrix();
-            for k in 0..c.model().dim() {
-                gcols.push((off + k, std::array::from_fn(|r| g[(r, k)])));
-            }
-        }
-        let space = RowSpace::new(
-            gcols.iter().map(|(_, col)| col),
-            sfc_core::characteristic_length(&contacts),
-        );
-        let r = space.rank();
-        let mut a = Triplets::default();
-        for (var, col) in &gcols {
-            for (i, v) in space.reduce(col).into_iter().enumerate() {
-                a.push(i, *var, v);
-            }
-        }
-        a.rows = r;
-        // Cones: z = b - A x; with b = 0 on cone rows, z = -A x, so A holds the negated entries.
-        let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(r)];
-        let mut nonneg = 0;
-        // Linear inequalities first (one nonnegative cone).
-        for ((c, &off), aux) in contacts.iter().zip(&offsets).zip(&aux) {
-            match (*c.model(), aux) {
-                (Model::Frictionless, _) => {
-                    a.push(a.rows, off, -1.0);
-                    a.rows += 1;
-                    nonneg += 1;
-                }
-                (Model::SoftLinear { mu_s, .. }, Some(ab)) => {
-                    // f_n - a - b >= 0
-                    a.push(a.rows, off, -1.0);
-                    a.push(a.rows, *ab, 1.0);
-                    a.push(a.rows, ab + 1, 1.0);
-                    // b - f_s / mu_s >= 0 and b + f_s / mu_s >= 0
-                    a.push(a.rows + 1, ab + 1, -1.0);
-                    a.push(a.rows + 1, off + 3, 1.0 / mu_s);
-                    a.push(a.rows + 2, ab + 1, -1.0);
-                    a.push(a.rows + 2, off + 3, -1.0 / mu_s);
-                    a.rows += 3;
-                    nonneg += 3;
-                }
-                _ => {}
-            }
-        }
-        if nonneg > 0 {
-            cones.push(NonnegativeConeT(nonneg));
-        }
-        for ((c, &off), aux) in contacts.iter().zip(&offsets).zip(&aux) {
-            match (*c.model(), aux) {
-                (Model::Point { mu }, _) => {
-                    a.push(a.rows, off, -mu);
-                    a.push(a.rows + 1, off + 1, -1.0);
-                    a.push(a.rows + 2, off + 2, -1.0);
-                    a.rows += 3;
-                    cones.push(SecondOrderConeT(3));
-                }
-                (Model::SoftLinear { mu, .. }, Some(ab)) => {
-                    a.push(a.rows, *ab, -1.0);
-                    a.push(a.rows + 1, off + 1, -1.0 / mu);
-                    a.push(a.rows + 2, off + 2, -1.0 / mu);
-                    a.rows += 3;
-                    cones.push(SecondOrderConeT(3));
-                }
-                (Model::SoftElliptic { mu, mu_s }, _) => {
-                    a.push(a.rows, off, -1.0);
-                    a.push(a.rows + 1, off + 1, -1.0 / mu);
-                    a.push(a.rows + 2, off + 2, -1.0 / mu);
-                    a.push(a.rows + 3, off + 3, -1.0 / mu_s);
-                    a.rows += 4;
-                    cones.push(SecondOrderConeT(4));
-                }
-                _ => {}
-            }
-        }
-        let amat = a.to_csc(nvar);
-        let mut q = vec![0.0; nvar];
-        for &off in &offsets {
-            q[off] = 1.0;
-        }
-        let p = CscMatrix::<f64>::zeros((nvar, nvar));
-        let b = vec![0.0; a.rows];
-        let solver = if r > 0 {
-            Some(
-                DefaultSolver::new(&p, &q, &amat, &b, &cones, settings())
-                    .map_err(|e| failed(format!("{e:?}")))?,
-            )
-        } else {
-            None
-        };
-        Ok(Socp {
-            contacts,
-            offsets,
-            space,
-            solver,
-            b,
-        })
-    }
-
-    /// The contacts.
-    pub fn contacts(&self) -> &[Contact] {
-        &self.contacts
-    }
-}
-
-impl Distributor for Socp {
-    fn name(&self) -> &str {
-        "socp"
-    }
-
-    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(DistributeError::NonFiniteWrench);
-        }
-        let m = self.contacts.len();
-        let rhs = self.space.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
-        let cn = rhs.norm;
-        if cn == 0.0 {
-            return Ok(Distribution {
-                s: 0.0,
-                forces: vec![[0.0; 4]; m],
-                counters: Counters::default(),
-            });
-        }
-        let rhs = rhs.values;
-        let Some(solver) = self.solver.as_mut() else {
-            return Err(DistributeError::Infeasible);
-        };
-        self.b[..rhs.len()].copy_from_slice(&rhs);
-        solver
-            .update_b(&self.b)
-            .map_err(|e| failed(format!("{e:?}")))?;
-        solver.solve();
-        let sol = &solver.solution;
-        let counters = Counters {
-            iterations: u64::from(sol.iterations),
-            ..Counters::default()
-        };
-        match sol.status {
-            // "Almost" solved: clarabel's reduced-accuracy stop (gap and residuals within
-            // about 1e-5); verify() still judges the answer.
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(DistributeError::Infeasible);
-            }
-            SolverStatus::MaxIterations | SolverStatus::MaxTime => {
-                return Err(DistributeError::NotConverged {
-                    method: "socp".to_string(),
-                    detail: format!("{:?}", sol.status),
-                });
-            }
-            other => return Err(failed(format!("{other:?}"))),
-        }
-        let forces: Vec<ContactForce> = self
-            .contacts
-            .iter()
-            .zip(&self.offsets)
-            .map(|(c, &off)| {
-                let mut f = [0.0; 4];
-                for (k, x) in f.iter_mut().enumerate().take(c.model().dim()) {
-                    *x = sol.x[off + k] * cn;
-                }
-                f
-            })
-            .collect();
-        let s: f64 = forces.iter().map(|f| f[0]).sum();
-        if !self.space.believable(s / cn) {
-            return Err(DistributeError::Infeasible);
-        }
-        Ok(Distribution {
-            s,
-            forces,
-            counters,
-        })
+) -> Option<Result<Box<dyn Distributor>, DistributeError>> {
+    match name {
+        "native" => Some(Ok(Box::new(Native::new(contacts)))),
+        "clarabel" => Some(Clarabel::new(contacts).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        _ => None,
     }
 }

@@ -7,7 +7,15 @@ use sfc_core::{
 };
 use sfc_polar::Polar;
 use sfc_scenarios::suite;
-use sfc_socp::{SOCP_TOL, Socp};
+use sfc_socp::{BACKENDS, Native, SOCP_TOL, backend};
+
+/// Every backend of the exact method, built for `contacts`.
+fn exact_methods(contacts: &[Contact]) -> Vec<Box<dyn Distributor>> {
+    BACKENDS
+        .iter()
+        .map(|name| backend(name, contacts.to_vec()).expect("a backend").expect("builds"))
+        .collect()
+}
 
 /// The relative accuracy this method promises.
 const TOL: f64 = 100.0 * SOCP_TOL;
@@ -33,17 +41,19 @@ fn two_hard_fingers_lifting_a_weight_need_weight_over_mu() {
     // total squeeze is W / mu, whatever the linearization would say.
     for mu in [0.1, 0.5, 2.0] {
         let contacts = opposed(Model::point(mu).expect("valid"));
-        let mut socp = Socp::new(contacts.clone()).expect("builds");
-        let weight = 3.0;
-        let w = Wrench::new(0.0, 0.0, -weight, 0.0, 0.0, 0.0);
-        let d = socp.distribute(&w).expect("balanceable");
-        let exact = weight / mu;
-        assert!(
-            (d.s - exact).abs() <= TOL * exact,
-            "mu {mu}: s = {} vs {exact}",
-            d.s
-        );
-        verify(&contacts, &w, &d, Tolerance::uniform(1e-7)).expect("valid");
+        for mut socp in exact_methods(&contacts) {
+            let weight = 3.0;
+            let w = Wrench::new(0.0, 0.0, -weight, 0.0, 0.0, 0.0);
+            let d = socp.distribute(&w).expect("balanceable");
+            let exact = weight / mu;
+            assert!(
+                (d.s - exact).abs() <= TOL * exact,
+                "{} mu {mu}: s = {} vs {exact}",
+                socp.name(),
+                d.s
+            );
+            verify(&contacts, &w, &d, Tolerance::uniform(1e-7)).expect("valid");
+        }
     }
 }
 
@@ -56,17 +66,19 @@ fn two_soft_fingers_resisting_a_twist_need_torque_over_mu_s() {
         Model::soft_elliptic(0.3, 1.5).expect("valid"),
     ] {
         let contacts = opposed(model);
-        let mut socp = Socp::new(contacts.clone()).expect("builds");
-        let torque = 6.0;
-        let w = Wrench::new(0.0, 0.0, 0.0, torque, 0.0, 0.0);
-        let d = socp.distribute(&w).expect("balanceable");
-        let exact = torque / 1.5;
-        assert!(
-            (d.s - exact).abs() <= TOL * exact,
-            "{model:?}: s = {} vs {exact}",
-            d.s
-        );
-        verify(&contacts, &w, &d, Tolerance::uniform(1e-7)).expect("valid");
+        for mut socp in exact_methods(&contacts) {
+            let torque = 6.0;
+            let w = Wrench::new(0.0, 0.0, 0.0, torque, 0.0, 0.0);
+            let d = socp.distribute(&w).expect("balanceable");
+            let exact = torque / 1.5;
+            assert!(
+                (d.s - exact).abs() <= TOL * exact,
+                "{} {model:?}: s = {} vs {exact}",
+                socp.name(),
+                d.s
+            );
+            verify(&contacts, &w, &d, Tolerance::uniform(1e-7)).expect("valid");
+        }
     }
 }
 
@@ -76,7 +88,7 @@ fn linearization_is_inscribed_and_converges_to_the_exact_optimum() {
     let cases = suite::random_cases(40);
     let (mut compared, mut at_largest) = (0, 0);
     for case in &cases {
-        let mut socp = Socp::new(case.contacts.clone()).expect("builds");
+        let mut socp = Native::new(case.contacts.clone());
         let exact: Vec<_> = case.wrenches.iter().map(|w| socp.distribute(w)).collect();
         for (i, (w, e)) in case.wrenches.iter().zip(&exact).enumerate() {
             if let Ok(d) = e {
@@ -125,7 +137,7 @@ fn linearization_is_inscribed_and_converges_to_the_exact_optimum() {
 #[test]
 fn flask_exact_optimum_is_below_the_paper_linearization() {
     for case in suite::flask_cases().iter().filter(|c| c.k == 1) {
-        let mut socp = Socp::new(case.contacts.clone()).expect("builds");
+        let mut socp = Native::new(case.contacts.clone());
         let g = Grasp::new(
             case.contacts.clone(),
             Linearization::new(10, 1).expect("valid"),

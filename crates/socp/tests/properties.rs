@@ -7,7 +7,7 @@ use sfc_core::{DistributeError, Distributor, Grasp, Linearization, Tolerance, Wr
 use sfc_polar::Polar;
 use sfc_scenarios::generate::{self, GraspSpec, ModelKind};
 use sfc_scenarios::suite::SHAPES;
-use sfc_socp::{SOCP_TOL, Socp};
+use sfc_socp::{BACKENDS, SOCP_TOL, backend};
 
 fn config() -> Config {
     Config {
@@ -35,16 +35,18 @@ proptest! {
         let contacts = spec.sample(&mut generate::rng(seed)).expect("valid spec");
         let w = Wrench::from([w[0], w[1], w[2], 40.0 * w[3], 40.0 * w[4], 40.0 * w[5]]);
         let g = Grasp::new(contacts.clone(), Linearization::new(j, k).expect("valid")).expect("valid");
-        let exact = Socp::new(contacts.clone()).expect("builds").distribute(&w);
         let lin = Polar::new(g).distribute(&w);
-        match (&exact, &lin) {
-            (Ok(e), Ok(p)) => {
-                prop_assert!(e.s <= p.s * (1.0 + 100.0 * SOCP_TOL) + 1e-12, "{} > {}", e.s, p.s);
-                prop_assert!(verify(&contacts, &w, e, Tolerance::uniform(1e-7)).is_ok());
+        for name in BACKENDS {
+            let exact = backend(name, contacts.clone()).expect("a backend").expect("builds").distribute(&w);
+            match (&exact, &lin) {
+                (Ok(e), Ok(p)) => {
+                    prop_assert!(e.s <= p.s * (1.0 + 100.0 * SOCP_TOL) + 1e-12, "{name}: {} > {}", e.s, p.s);
+                    prop_assert!(verify(&contacts, &w, e, Tolerance::uniform(1e-7)).is_ok());
+                }
+                (Ok(_), Err(DistributeError::Infeasible)) => {}
+                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {}
+                _ => prop_assert!(false, "{name}: socp {:?}, polar {:?}", exact, lin),
             }
-            (Ok(_), Err(DistributeError::Infeasible)) => {}
-            (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {}
-            _ => prop_assert!(false, "socp {:?}, polar {:?}", exact, lin),
         }
     }
 }

@@ -180,8 +180,7 @@ pub fn exact_s(
     contacts: &[Contact],
     wrenches: &[Wrench],
 ) -> Result<Vec<Option<f64>>, CertifyError> {
-    let mut socp = sfc_socp::Socp::new(contacts.to_vec())
-        .map_err(|e| CertifyError::Solve(format!("socp: {e}")))?;
+    let mut socp = sfc_socp::Native::new(contacts.to_vec());
     wrenches
         .iter()
         .enumerate()

@@ -6,7 +6,7 @@ use sfc_core::{Distributor, Grasp, Linearization, Tolerance, verify};
 use sfc_polar::Polar;
 use sfc_scenarios::flask;
 use sfc_scenarios::generate::ModelKind;
-use sfc_socp::Socp;
+use sfc_socp::Native;
 
 /// The paper's linearization of the example: `J = 10`, `K = 1`.
 pub const PAPER_J: usize = 10;
@@ -56,9 +56,7 @@ pub fn run(config: &Config) -> (Vec<FlaskRow>, usize) {
         {
             methods.push(("polar", Box::new(Polar::new(g))));
         }
-        if let Ok(s) = Socp::new(sc.contacts.clone()) {
-            methods.push(("socp", Box::new(s)));
-        }
+        methods.push(("socp", Box::new(Native::new(sc.contacts.clone()))));
         let times = sc.times.clone().unwrap_or_default();
         for (name, m) in &mut methods {
             for (t, w) in times.iter().zip(&sc.wrenches) {

@@ -2,7 +2,6 @@
 
 use sfc_core::{Contact, DistributeError, Distributor, Grasp, Linearization};
 use sfc_polar::Polar;
-use sfc_socp::Socp;
 
 /// One method of the comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -13,26 +12,29 @@ pub enum Method {
     PolarWarm,
     /// The direct 1-norm LP on a general backend (`microlp`, `clarabel`, `highs`).
     L1lp(&'static str),
-    /// The exact SOCP (no linearization).
-    Socp,
+    /// The exact problem (no linearization) on a backend of `sfc-socp` (`native`, `clarabel`).
+    Socp(&'static str),
 }
 
 impl Method {
-    /// Every method compiled into this build: polar cold and warm, each l1lp backend, socp.
+    /// Every method compiled into this build: polar cold and warm, each l1lp backend, each socp
+    /// backend.
     pub fn all() -> Vec<Method> {
         let mut out = vec![Method::PolarCold, Method::PolarWarm];
         out.extend(sfc_l1lp::BACKENDS.iter().map(|b| Method::L1lp(b)));
-        out.push(Method::Socp);
+        out.extend(sfc_socp::BACKENDS.iter().map(|b| Method::Socp(b)));
         out
     }
 
-    /// The name in the reports: `polar`, `polar-warm`, `l1lp-<backend>`, `socp`.
+    /// The name in the reports: `polar`, `polar-warm`, `l1lp-<backend>`, `socp` (the native
+    /// backend, the study's reference) and `socp-<backend>` for the others.
     pub fn name(&self) -> String {
         match self {
             Method::PolarCold => "polar".to_string(),
             Method::PolarWarm => "polar-warm".to_string(),
             Method::L1lp(b) => format!("l1lp-{b}"),
-            Method::Socp => "socp".to_string(),
+            Method::Socp("native") => "socp".to_string(),
+            Method::Socp(b) => format!("socp-{b}"),
         }
     }
 
@@ -43,7 +45,7 @@ impl Method {
 
     /// Whether the method uses the linearization (all but the SOCP).
     pub fn linearized(&self) -> bool {
-        !matches!(self, Method::Socp)
+        !matches!(self, Method::Socp(_))
     }
 
     /// The method on `contacts` with `lin` (ignored by the SOCP). Grasp-only work (primitive
@@ -71,7 +73,15 @@ impl Method {
                     });
                 }
             },
-            Method::Socp => Box::new(Socp::new(contacts.to_vec())?),
+            Method::Socp(b) => match sfc_socp::backend(b, contacts.to_vec()) {
+                Some(r) => r?,
+                None => {
+                    return Err(DistributeError::Failed {
+                        method: self.name(),
+                        detail: "no such backend".to_string(),
+                    });
+                }
+            },
         })
     }
 }

@@ -14,7 +14,7 @@ use sfc_core::{
 };
 use sfc_polar::Polar;
 use sfc_scenarios::generate::ModelKind;
-use sfc_socp::Socp;
+use sfc_socp::Native;
 
 /// Every returned answer is checked with [`verify`] at this relative tolerance: loose enough for
 /// every backend's stated accuracy (clarabel's 1e-7), tight enough that a wrong answer is counted.
@@ -79,17 +79,13 @@ pub fn exact(set: &Set) -> Exact {
         .map(|inst| {
             let (mut inf, mut fail) = (0, 0);
             let mut out = vec![None; inst.wrenches.len()];
-            match Socp::new(inst.contacts.clone()) {
-                Ok(mut socp) => {
-                    for (o, w) in out.iter_mut().zip(&inst.wrenches) {
-                        match socp.distribute_checked(&inst.contacts, w) {
-                            Answer::Solved(d) => *o = Some(d.s),
-                            Answer::Infeasible => inf += 1,
-                            Answer::Failed => fail += 1,
-                        }
-                    }
+            let mut socp = Native::new(inst.contacts.clone());
+            for (o, w) in out.iter_mut().zip(&inst.wrenches) {
+                match socp.distribute_checked(&inst.contacts, w) {
+                    Answer::Solved(d) => *o = Some(d.s),
+                    Answer::Infeasible => inf += 1,
+                    Answer::Failed => fail += 1,
                 }
-                Err(_) => fail += inst.wrenches.len(),
             }
             (out, inf, fail)
         })
@@ -378,10 +374,14 @@ pub fn run(
         })
         .collect();
     let linearized: Vec<Method> = methods.iter().copied().filter(Method::linearized).collect();
-    let socp = methods.contains(&Method::Socp);
+    let exact_methods: Vec<Method> = methods
+        .iter()
+        .copied()
+        .filter(|m| !m.linearized())
+        .collect();
     progress.stage(
         "timing (single-threaded)",
-        (tasks.len() * linearized.len() + if socp { sets.len() } else { 0 }) as u64,
+        (tasks.len() * linearized.len() + exact_methods.len() * sets.len()) as u64,
     );
     let mut rows = Vec::new();
     for (si, set) in sets.iter().enumerate() {
@@ -405,14 +405,16 @@ pub fn run(
                 progress.tick();
             }
         }
-        if socp {
-            // Any linearization will do: the SOCP ignores it.
+        for &method in &exact_methods {
+            // Any linearization will do: the exact methods ignore it.
             let lin = Linearization::new(3, 1);
             if let Ok(lin) = lin {
-                let (t, samples) = timed(set, &exacts[si], lin, Method::Socp, &config.budget);
-                let mut r = row(set, None, Method::Socp, &t);
+                let (t, samples) = timed(set, &exacts[si], lin, method, &config.budget);
+                let mut r = row(set, None, method, &t);
                 r.accuracy_samples = 0;
-                r.failures += exacts[si].failures;
+                if method == Method::Socp("native") {
+                    r.failures += exacts[si].failures;
+                }
                 r.time_median_ns = stats::median(&samples);
                 r.timing_samples = samples.len();
                 rows.push(r);

@@ -18,7 +18,7 @@ use sfc_core::{
 use sfc_l1lp::{Clarabel, MicroLp};
 use sfc_polar::Polar;
 use sfc_scenarios::hard;
-use sfc_socp::Socp;
+use sfc_socp::Native;
 
 /// Relative agreement of two optima, and the verify tolerance (microlp and clarabel promise
 /// 1e-7; the SOCP 1e-8).
@@ -79,7 +79,7 @@ proptest! {
         let mut polar = Polar::new(g.clone());
         let mut lp = Clarabel::new(g.clone()).expect("clarabel builds");
         let mut simplex = MicroLp::new(g.clone());
-        let mut socp = Socp::new(case.contacts.clone()).expect("socp builds");
+        let mut socp = Native::new(case.contacts.clone());
         for (i, w) in case.wrenches.iter().enumerate() {
             let p = s_of(&case.contacts, w, polar.distribute(w));
             let l = s_of(&case.contacts, w, lp.distribute(w));

@@ -1,0 +1,509 @@
+//! The exact problem solved in its six dual variables: a primal-dual interior-point method on
+//! the polar set of the exact cones, written for its shape.
+//!
+//! # The problem
+//!
+//! LP (24) with the exact cones in place of the linearized ones: with `c = -w_ext`,
+//!
+//! ```text
+//! maximize  c^T u   subject to, for every contact i,   g_n + h_i(g_o, g_t, g_s) <= 1,   g = G_i^T u,
+//! ```
+//!
+//! `h_i` the support function of the contact's exact section (eq. 5-8): soft-elliptic
+//! `sqrt(mu^2 g_o^2 + mu^2 g_t^2 + mu_s'^2 g_s^2)`; soft-linear `max(mu |(g_o, g_t)|, mu_s |g_s|)`;
+//! point `mu |(g_o, g_t)|`; frictionless 0. Its dual is the least-`s` distribution itself, and the
+//! multipliers of the constraints are the contact forces. Each contact's constraint is one or
+//! two blocks `s = e - A u` in a second-order cone ([`cone`]): soft-elliptic one 4-D block with
+//! rows `(G_n, mu G_o, mu G_t, mu_s' G_s)`; point one 3-D block `(G_n, mu G_o, mu G_t)`;
+//! soft-linear that 3-D block and a 2-D one `(G_n, mu_s G_s)` (`1 - g_n >= mu_s |g_s|`, two
+//! half-planes); frictionless the half-line `G_n`. The soft-linear force is the sum of its two
+//! blocks' multipliers, `f_n = z_0 + y_0`: the split of eq. (5) into its friction and spin parts. Six variables whatever `m` is, and `u = 0` (so `s = e`, the centre of every cone) is
+//! strictly feasible.
+//!
+//! # The method
+//!
+//! The homogeneous self-dual embedding of the conic pair (as in ECOS and Clarabel), so that one
+//! iteration reaches either an optimum or a certificate that none exists, with Nesterov-Todd
+//! scaling and Mehrotra's predictor-corrector. Each iteration's Newton system reduces to a 6 x 6
+//! positive definite matrix `H = sum_blocks (W^-1 A)^T (W^-1 A)`, assembled in one pass over the
+//! blocks and factored by Cholesky; everything else is a pass over the blocks too. So an
+//! iteration costs O(m), and there is nothing of size `m x m` anywhere.
+//!
+//! The start is `u = 0`, `s = z = e`, `tau = kappa = 1`: perfectly centred, and primal feasible
+//! because the right-hand sides are `e`.
+//!
+//! # What it promises
+//!
+//! It stops only on a certificate, each checked on the original data:
+//! - **optimal**: forces `z / tau` in the exact cones (the iterates stay interior) whose
+//!   equilibrium residual is below [`FEAS_TOL`], and a `u` in the exact polar set (the iterate
+//!   `x / tau`, scaled back by its largest load if it leaves the set by round-off) whose objective
+//!   `c^T u` is within [`GAP_TOL`] (relative) of `s = sum f_n`. Weak duality then puts the exact
+//!   least `s` between the two.
+//! - **infeasible**: a `u` in the exact polar set with `c^T u` at least
+//!   [`sfc_core::MAX_AMPLIFICATION`] times the wrench's size (`|D w_ext|`, moments over the
+//!   grasp's characteristic length): every balancing distribution needs at least that much
+//!   normal force. A ray of the polar set (a Farkas certificate), scaled, is one.
+//!
+//! An iteration limit or a numerical breakdown is `NotConverged` or `Failed`, never a status.
+
+#[macro_use]
+mod macros {
+    /// Runs `$body` with `$b` bound to each block of every dimension in turn.
+    macro_rules! each_block {
+        ($blocks:expr, $b:ident => $body:expr) => {{
+            for $b in $blocks.b4.iter_mut() {
+                $body;
+            }
+            for $b in $blocks.b3.iter_mut() {
+                $body;
+            }
+            for $b in $blocks.b2.iter_mut() {
+                $body;
+            }
+            for $b in $blocks.b1.iter_mut() {
+                $body;
+            }
+        }};
+    }
+}
+
+mod block;
+mod cone;
+mod ipm;
+
+use block::Block;
+use cone::dot6;
+use ipm::State;
+use sfc_core::{
+    Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, MAX_AMPLIFICATION,
+    Model, Wrench,
+};
+
+/// A 6-vector: a scaled wrench or a point of `u`-space.
+pub(crate) type V6 = [f64; 6];
+
+/// The relative duality gap at which a solve stops: `s - c^T u <= GAP_TOL * s`.
+pub const GAP_TOL: f64 = 1e-9;
+
+/// The equilibrium residual of the forces at which a solve may stop, relative to the terms it
+/// sums: `|D (sum_i G_i f_i + w_ext)| <= FEAS_TOL (|D w_ext| + sum_blocks |D G f_block|)`, moment
+/// rows over the grasp's characteristic length as in [`sfc_core::verify`].
+pub const FEAS_TOL: f64 = 1e-10;
+
+/// Iterations before a solve gives up (`NotConverged`); a well-posed solve needs 8 to 20.
+pub const MAX_ITER: u32 = 100;
+
+/// The blocks of every dimension: 4 (soft-elliptic), 3 (point, soft-linear friction), 2
+/// (soft-linear spin: `1 - g_n >= mu_s |g_s|` is the 2-D cone, two half-planes in one block) and
+/// 1 (frictionless).
+#[derive(Debug, Clone, Default)]
+struct Blocks {
+    b4: Vec<Block<4>>,
+    b3: Vec<Block<3>>,
+    b2: Vec<Block<2>>,
+    b1: Vec<Block<1>>,
+}
+
+impl Blocks {
+    /// The cone degree `nu`: one per block.
+    fn degree(&self) -> f64 {
+        (self.b4.len() + self.b3.len() + self.b2.len() + self.b1.len()) as f64
+    }
+}
+
+/// Where a contact's force is read from.
+#[derive(Debug, Clone, Copy)]
+enum Layout {
+    Frictionless { lin: usize },
+    Point { soc: usize, mu: f64 },
+    SoftLinear { soc: usize, spin: usize, mu: f64, mu_s: f64 },
+    SoftElliptic { soc: usize, mu: f64, mu_s: f64 },
+}
+
+/// Singular values of the stacked block rows below this fraction of the largest are round-off:
+/// the grasp cannot act in their directions (frictionless fingers whose normals meet at the
+/// origin have moment rows of size 1e-16).
+pub const RANK_TOL: f64 = 1e-12;
+
+/// The metric of `u`-space in which the iteration works: from the singular value decomposition
+/// `A = U Sigma V^T` of the stacked block rows (scaled), the coordinates
+/// `y_k = sigma_k v_k^T u` for the kept singular values, so that the rows become `A V Sigma^-1`,
+/// whose columns are orthonormal: `sum A^T A = I`. Grasps whose rows span decades (coincident
+/// contacts, spin friction of 1e-3 mm on a grasp of 1e4 mm) then pose a well-scaled problem, and
+/// `u` of size `1e5` (forces `1e5` times the wrench) costs no digits in `A u`. Coordinates from
+/// `rank` on are the directions no row sees; they are held at zero.
+#[derive(Debug, Clone)]
+struct Metric {
+    rank: usize,
+    /// `v_k`: kept first (largest `sigma` first), then the dropped directions.
+    v: [V6; 6],
+    /// `sigma_k` for the kept directions.
+    sigma: V6,
+}
+
+impl Metric {
+    fn new(rows: &[V6]) -> Self {
+        let identity = Metric {
+            rank: 6,
+            v: std::array::from_fn(|k| std::array::from_fn(|c| if c == k { 1.0 } else { 0.0 })),
+            sigma: [1.0; 6],
+        };
+        if rows.is_empty() {
+            return identity;
+        }
+        let m = nalgebra::DMatrix::from_fn(rows.len(), 6, |i, j| rows[i][j]);
+        let svd = m.svd(false, true);
+        let Some(vt) = svd.v_t else {
+            return identity;
+        };
+        let sv = &svd.singular_values;
+        let smax = sv.iter().copied().fold(0.0_f64, f64::max);
+        if !(smax > 0.0 && smax.is_finite()) {
+            return identity;
+        }
+        let mut order: Vec<usize> = (0..sv.len()).collect();
+        order.sort_by(|&a, &b| sv[b].total_cmp(&sv[a]));
+        let rank = order.iter().filter(|&&i| sv[i] > RANK_TOL * smax).count();
+        // The kept directions, then an orthonormal completion (the singular vectors of the
+        // dropped values, and more if the rows were fewer than 6).
+        let mut v: Vec<V6> = order
+            .iter()
+            .map(|&i| std::array::from_fn(|c| vt[(i, c)]))
+            .collect();
+        v.truncate(rank);
+        for e in 0..6 {
+            if v.len() == 6 {
+                break;
+            }
+            let mut w: V6 = std::array::from_fn(|c| if c == e { 1.0 } else { 0.0 });
+            for _ in 0..2 {
+                for b in &v {
+                    let p = dot6(b, &w);
+                    for c in 0..6 {
+                        w[c] -= p * b[c];
+                    }
+                }
+            }
+            let n = dot6(&w, &w).sqrt();
+            if n > 1e-6 {
+                v.push(w.map(|x| x / n));
+            }
+        }
+        let mut out = identity;
+        out.rank = rank;
+        for (k, b) in v.iter().enumerate().take(6) {
+            out.v[k] = *b;
+        }
+        for k in 0..rank {
+            out.sigma[k] = sv[order[k]];
+        }
+        out
+    }
+
+    /// A row in the iteration's coordinates: `(v_k^T a / sigma_k)_k`, zero beyond the rank.
+    fn row(&self, a: &V6) -> V6 {
+        std::array::from_fn(|k| {
+            if k < self.rank {
+                dot6(&self.v[k], a) / self.sigma[k]
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The objective `c` in the iteration's coordinates, and its part outside the rows' span
+    /// (in the original coordinates).
+    fn objective(&self, c: &V6) -> (V6, V6) {
+        let y = self.row(c);
+        let mut outside = [0.0; 6];
+        for k in self.rank..6 {
+            let p = dot6(&self.v[k], c);
+            for i in 0..6 {
+                outside[i] += p * self.v[k][i];
+            }
+        }
+        (y, outside)
+    }
+
+    /// A point `y` of the iteration back in `u`-space (scaled rows): `sum v_k y_k / sigma_k`.
+    fn point(&self, y: &V6) -> V6 {
+        let mut x = [0.0; 6];
+        for k in 0..self.rank {
+            for i in 0..6 {
+                x[i] += self.v[k][i] * y[k] / self.sigma[k];
+            }
+        }
+        x
+    }
+
+    /// A residual of the iteration's first row back in wrench space (scaled rows):
+    /// `sum v_k sigma_k r_k`.
+    fn wrench(&self, r: &V6) -> V6 {
+        let mut x = [0.0; 6];
+        for k in 0..self.rank {
+            for i in 0..6 {
+                x[i] += self.v[k][i] * r[k] * self.sigma[k];
+            }
+        }
+        x
+    }
+}
+
+/// How a solve of the normalized problem ended.
+enum End {
+    /// `y`, `z` are optimal to the tolerances.
+    Optimal,
+    /// `y` (the iteration's coordinates) lies in the exact polar set with an objective at the
+    /// amplification limit.
+    Infeasible(V6),
+}
+
+/// The exact problem on the structure-exploiting interior-point method, as a [`Distributor`]
+/// (`socp` with `--backend native`).
+#[derive(Debug, Clone)]
+pub struct Native {
+    contacts: Vec<Contact>,
+    layout: Vec<Layout>,
+    blocks: Blocks,
+    /// `D`: 1 on force rows, `1 / L` on moment rows.
+    scale: V6,
+    /// The iteration's coordinates (see [`Metric`]).
+    metric: Metric,
+    /// The last solve's `y`.
+    state: State,
+    /// The last infeasible wrench's certificate, in the original units.
+    certificate: Option<Wrench>,
+}
+
+fn scaled_column(g: &nalgebra::Matrix6x4<f64>, k: usize, d: &V6, factor: f64) -> V6 {
+    std::array::from_fn(|r| g[(r, k)] * d[r] * factor)
+}
+
+impl Native {
+    /// The method for a grasp of `contacts`: the blocks and their rows, once.
+    pub fn new(contacts: Vec<Contact>) -> Self {
+        let length = sfc_core::characteristic_length(&contacts);
+        let inv = 1.0 / length;
+        let scale = [1.0, 1.0, 1.0, inv, inv, inv];
+        let mut blocks = Blocks::default();
+        let mut layout = Vec::with_capacity(contacts.len());
+        for c in &contacts {
+            let g = c.grasp_matrix();
+            let col = |k: usize, f: f64| scaled_column(&g, k, &scale, f);
+            layout.push(match *c.model() {
+                Model::Frictionless => {
+                    blocks.b1.push(Block::new([col(0, 1.0)]));
+                    Layout::Frictionless {
+                        lin: blocks.b1.len() - 1,
+                    }
+                }
+                Model::Point { mu } => {
+                    blocks
+                        .b3
+                        .push(Block::new([col(0, 1.0), col(1, mu), col(2, mu)]));
+                    Layout::Point {
+                        soc: blocks.b3.len() - 1,
+                        mu,
+                    }
+                }
+                Model::SoftLinear { mu, mu_s } => {
+                    blocks
+                        .b3
+                        .push(Block::new([col(0, 1.0), col(1, mu), col(2, mu)]));
+                    blocks.b2.push(Block::new([col(0, 1.0), col(3, mu_s)]));
+                    Layout::SoftLinear {
+                        soc: blocks.b3.len() - 1,
+                        spin: blocks.b2.len() - 1,
+                        mu,
+                        mu_s,
+                    }
+                }
+                Model::SoftElliptic { mu, mu_s } => {
+                    blocks.b4.push(Block::new([
+                        col(0, 1.0),
+                        col(1, mu),
+                        col(2, mu),
+                        col(3, mu_s),
+                    ]));
+                    Layout::SoftElliptic {
+                        soc: blocks.b4.len() - 1,
+                        mu,
+                        mu_s,
+                    }
+                }
+            });
+        }
+        let mut all = Vec::new();
+        each_block!(blocks, b => all.extend_from_slice(b.rows()));
+        let metric = Metric::new(&all);
+        each_block!(blocks, b => b.set_rows(b.rows().map(|row| metric.row(&row))));
+        Native {
+            metric,
+            contacts,
+            layout,
+            blocks,
+            scale,
+            state: State::start(),
+            certificate: None,
+        }
+    }
+
+    /// The contacts.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The certificate of the last wrench found infeasible: a `u` (in the wrench's dual units,
+    /// `1/N` and `1/(N mm)`) in the exact polar set with `-w_ext^T u >= MAX_AMPLIFICATION |D w_ext|`.
+    pub fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+
+    /// A point `y` of the iteration in the wrench's dual units: `D x`, `x` the point of the
+    /// scaled rows' `u`-space (the loads of `D x` on the original grasp are those of `y` on the
+    /// iteration's rows).
+    fn original_units(&self, y: &V6) -> Wrench {
+        let x = self.metric.point(y);
+        Wrench::from_fn(|i, _| x[i] * self.scale[i])
+    }
+
+    /// `D x` for a point `x` of the scaled rows' `u`-space.
+    fn unscaled(&self, x: &V6) -> Wrench {
+        Wrench::from_fn(|i, _| x[i] * self.scale[i])
+    }
+
+    /// Whether `u` (dual units) lies in the exact polar set: every contact's load at most 1.
+    fn in_polar_set(&self, u: &Wrench) -> bool {
+        let u: V6 = std::array::from_fn(|i| u[i]);
+        self.contacts
+            .iter()
+            .all(|c| c.model().polar_load(&c.dual(&u)) <= 1.0)
+    }
+
+    /// The forces `z / tau` of each contact, in its `{n, o, t}` frame, for the normalized problem.
+    fn forces(&self) -> Vec<ContactForce> {
+        let t = 1.0;
+        let b = &self.blocks;
+        self.layout
+            .iter()
+            .map(|l| match *l {
+                Layout::Frictionless { lin } => [b.b1[lin].z()[0] * t, 0.0, 0.0, 0.0],
+                Layout::Point { soc, mu } => {
+                    let z = b.b3[soc].z();
+                    [z[0] * t, mu * z[1] * t, mu * z[2] * t, 0.0]
+                }
+                Layout::SoftLinear { soc, spin, mu, mu_s } => {
+                    let z = b.b3[soc].z();
+                    let y = b.b2[spin].z();
+                    [
+                        (z[0] + y[0]) * t,
+                        mu * z[1] * t,
+                        mu * z[2] * t,
+                        mu_s * y[1] * t,
+                    ]
+                }
+                Layout::SoftElliptic { soc, mu, mu_s } => {
+                    let z = b.b4[soc].z();
+                    [z[0] * t, mu * z[1] * t, mu * z[2] * t, mu_s * z[3] * t]
+                }
+            })
+            .collect()
+    }
+}
+
+fn failed(detail: &str) -> DistributeError {
+    DistributeError::Failed {
+        method: "socp".to_string(),
+        detail: detail.to_string(),
+    }
+}
+
+impl Distributor for Native {
+    fn name(&self) -> &str {
+        "socp"
+    }
+
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        if w_ext.iter().any(|x| !x.is_finite()) {
+            return Err(DistributeError::NonFiniteWrench);
+        }
+        self.certificate = None;
+        let m = self.contacts.len();
+        let dc: V6 = std::array::from_fn(|i| -w_ext[i] * self.scale[i]);
+        let size = dot6(&dc, &dc).sqrt();
+        if size == 0.0 {
+            return Ok(Distribution {
+                s: 0.0,
+                forces: vec![[0.0; 4]; m],
+                counters: Counters::default(),
+            });
+        }
+        // The part of c outside the rows' span: no forces make it. A certificate if it is large
+        // enough for one (u along it, far out, has loads of round-off size), else round-off of
+        // the wrench itself if it is within the equilibrium tolerance, else no answer.
+        let (ct, outside) = self.metric.objective(&dc);
+        let out = dot6(&outside, &outside).sqrt();
+        if out > 0.0 {
+            let u = self.unscaled(&outside.map(|v| v * MAX_AMPLIFICATION * size / (out * out)));
+            if self.in_polar_set(&u) {
+                self.certificate = Some(u);
+                return Err(DistributeError::Infeasible);
+            }
+            if out > FEAS_TOL * size {
+                return Err(failed(&format!(
+                    "the wrench has a component {:e} (relative) outside the span of the grasp's \
+                     constraints, too small to certify and too large to neglect",
+                    out / size
+                )));
+            }
+        }
+        // The iteration's objective, normalized: s = scale * (its s).
+        let scale = dot6(&ct, &ct).sqrt();
+        if scale == 0.0 {
+            return Err(failed("the wrench has no component the grasp can act on"));
+        }
+        let c = ct.map(|v| v / scale);
+        let goal = ipm::Goal {
+            limit: MAX_AMPLIFICATION * size / scale,
+            wrench: size / scale,
+        };
+        self.state = State::start();
+        let (end, iterations) = ipm::iterate(
+            &mut self.blocks,
+            &mut self.state,
+            &c,
+            &self.metric,
+            &goal,
+        );
+        match end? {
+            End::Optimal => {
+                let forces: Vec<ContactForce> = self
+                    .forces()
+                    .into_iter()
+                    .map(|f| f.map(|v| v * scale))
+                    .collect();
+                let s = forces.iter().map(|f| f[0]).sum();
+                Ok(Distribution {
+                    s,
+                    forces,
+                    counters: Counters {
+                        iterations: u64::from(iterations),
+                        ..Counters::default()
+                    },
+                })
+            }
+            End::Infeasible(y) => {
+                // Back to the original units: u = D x has the loads of y, and
+                // -w_ext^T u = scale c^T y >= MAX_AMPLIFICATION |D w_ext|.
+                self.certificate = Some(self.original_units(&y));
+                Err(DistributeError::Infeasible)
+            }
+        }
+    }
+}
+
+fn trace() -> bool {
+    static T: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *T.get_or_init(|| std::env::var("SFC_TRACE").is_ok())
+}
