@@ -11,7 +11,11 @@ fn methods(contacts: &[sfc_core::Contact]) -> Vec<(&'static str, Box<dyn Distrib
     sfc_socp::BACKENDS
         .iter()
         .map(|b| {
-            let name = if *b == "native" { "socp" } else { "socp-clarabel" };
+            let name = if *b == "native" {
+                "socp"
+            } else {
+                "socp-clarabel"
+            };
             let m = sfc_socp::backend(b, contacts.to_vec())
                 .expect("a backend")
                 .expect("builds");

@@ -3,7 +3,7 @@
 //! - `reproduce [--quick] [--out DIR]`: runs the study (`sfc-study`), writes every CSV, chart and
 //!   `README.md` of reports/ (`sfc-report`), with a progress bar.
 //! - `check-reports DIR`: checks that every file `reproduce` writes is there and parses (CI).
-//! - `soak [--cases N] [--first S] [--backend B]`: seeded hard cases through polar and one l1lp
+//! - `soak [--cases N] [--first S] [--backend B | --exact]`: seeded hard cases through polar and one l1lp
 //!   backend; reports every disagreement, fails if there is one.
 
 mod check;
@@ -50,6 +50,9 @@ enum Task {
         /// The l1lp backend to compare with.
         #[arg(long, default_value = "microlp")]
         backend: String,
+        /// Compare the exact problem's two backends (native against clarabel) instead.
+        #[arg(long)]
+        exact: bool,
     },
 }
 
@@ -119,27 +122,52 @@ fn main() -> ExitCode {
             cases,
             first,
             backend,
+            exact,
         } => {
             let progress = bar();
             let started = Instant::now();
-            let r = sfc_study::soak::run(first, cases, &backend, &progress);
+            let r = if exact {
+                sfc_study::soak::run_exact(first, cases, &progress)
+            } else {
+                sfc_study::soak::run(first, cases, &backend, &progress)
+            };
             progress.bar.finish_and_clear();
-            println!(
-                "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
+            if exact {
+                println!(
+                    "soak --exact: seeds {first}..{}: {} cases, {} wrenches through socp native and \
+                     clarabel (tolerance 1e-12) in {:.0} s: {} optimal and equal (relative {:e}), of \
+                     them {} where clarabel lies outside native's certified interval, {} infeasible \
+                     for both, {} where clarabel is wrong or gives no answer and native's answer is \
+                     certified, {} disagreements",
+                    first + cases,
+                    r.cases,
+                    r.wrenches,
+                    started.elapsed().as_secs_f64(),
+                    r.optimal,
+                    sfc_study::soak::SOAK_TOL,
+                    r.certified,
+                    r.infeasible,
+                    r.clarabel_wrong,
+                    r.disagreements.len()
+                );
+            } else {
+                println!(
+                    "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
                  {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
                  kappa up to {:.1e}), {} infeasible for both, {} disagreements",
-                first + cases,
-                r.cases,
-                r.wrenches,
-                started.elapsed().as_secs_f64(),
-                r.optimal,
-                sfc_study::soak::SOAK_TOL,
-                sfc_study::soak::FEASIBILITY,
-                r.conditioned,
-                r.kappa_max,
-                r.infeasible,
-                r.disagreements.len()
-            );
+                    first + cases,
+                    r.cases,
+                    r.wrenches,
+                    started.elapsed().as_secs_f64(),
+                    r.optimal,
+                    sfc_study::soak::SOAK_TOL,
+                    sfc_study::soak::FEASIBILITY,
+                    r.conditioned,
+                    r.kappa_max,
+                    r.infeasible,
+                    r.disagreements.len()
+                );
+            }
             for d in r.disagreements.iter().take(50) {
                 println!(
                     "  seed {} ({:?}) wrench {}: {}",

@@ -311,7 +311,12 @@ impl Contact {
         // (r x d) . u_m = d . (u_m x r)
         let arm = um.cross(&self.position);
         let g = |d: &Vec3| d.dot(&uf) + d.dot(&arm);
-        [g(&self.normal), g(&self.o), g(&self.t), self.normal.dot(&um)]
+        [
+            g(&self.normal),
+            g(&self.o),
+            g(&self.t),
+            self.normal.dot(&um),
+        ]
     }
 
     /// `w_i = G_i f_i` without forming `G_i`: the wrench `[force; moment]` this contact applies

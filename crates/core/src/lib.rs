@@ -5,6 +5,7 @@
 //! and `W` (eq. 15), the [`Distributor`] trait every method implements, and [`verify`], the one
 //! judge of an answer. This crate does no I/O and knows no solver.
 
+mod certificate;
 mod contact;
 mod distribution;
 mod error;
@@ -14,6 +15,9 @@ mod nnls;
 mod rowspace;
 mod verify;
 
+pub use certificate::{
+    CertificateError, certifies_infeasible, certifies_infeasible_linearized, wrench_size,
+};
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};
 pub use error::CoreError;

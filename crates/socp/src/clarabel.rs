@@ -50,13 +50,13 @@ fn failed(detail: impl Into<String>) -> DistributeError {
     }
 }
 
-fn settings() -> DefaultSettings<f64> {
+fn settings(tol: f64) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
-        .tol_gap_abs(SOCP_TOL)
-        .tol_gap_rel(SOCP_TOL)
-        .tol_feas(SOCP_TOL)
+        .tol_gap_abs(tol)
+        .tol_gap_rel(tol)
+        .tol_feas(tol)
         .max_iter(200)
         .build()
         .unwrap_or_default()
@@ -92,8 +92,14 @@ impl Triplets {
 }
 
 impl Clarabel {
-    /// The SOCP for a grasp of `contacts`; builds the solver once.
+    /// The SOCP for a grasp of `contacts`; builds the solver once, with [`SOCP_TOL`].
     pub fn new(contacts: Vec<Contact>) -> Result<Self, DistributeError> {
+        Self::with_tolerance(contacts, SOCP_TOL)
+    }
+
+    /// The same with clarabel's gap and feasibility tolerances set to `tol` (the agreement tests
+    /// run it at `1e-12`, as tight as it goes).
+    pub fn with_tolerance(contacts: Vec<Contact>, tol: f64) -> Result<Self, DistributeError> {
         // Variables: each contact's force, then the soft-linear auxiliaries (a, b).
         let mut offsets = Vec::with_capacity(contacts.len());
         let mut nvar = 0;
@@ -196,7 +202,7 @@ impl Clarabel {
         let b = vec![0.0; a.rows];
         let solver = if r > 0 {
             Some(
-                DefaultSolver::new(&p, &q, &amat, &b, &cones, settings())
+                DefaultSolver::new(&p, &q, &amat, &b, &cones, settings(tol))
                     .map_err(|e| failed(format!("{e:?}")))?,
             )
         } else {

@@ -13,7 +13,11 @@ use sfc_socp::{BACKENDS, Native, SOCP_TOL, backend};
 fn exact_methods(contacts: &[Contact]) -> Vec<Box<dyn Distributor>> {
     BACKENDS
         .iter()
-        .map(|name| backend(name, contacts.to_vec()).expect("a backend").expect("builds"))
+        .map(|name| {
+            backend(name, contacts.to_vec())
+                .expect("a backend")
+                .expect("builds")
+        })
         .collect()
 }
 

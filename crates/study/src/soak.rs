@@ -1,5 +1,6 @@
-//! The seeded soak of issue 7: many hard cases ([`sfc_scenarios::hard`]) through the polar method
-//! and one l1lp backend, counting every disagreement (status or `s`) and every answer that fails
+//! The seeded soak: many hard cases ([`sfc_scenarios::hard`]) through the polar method and one
+//! l1lp backend ([`run`]), or through the exact problem's two backends, native and clarabel
+//! ([`run_exact`]), counting every disagreement (status or `s`) and every answer that fails
 //! `verify`. Cases run in parallel; each case depends only on its seed.
 
 use crate::Progress;
@@ -48,6 +49,15 @@ pub struct SoakReport {
     pub conditioned: u64,
     /// The largest `kappa` among the optimal wrenches.
     pub kappa_max: f64,
+    /// In the exact soak: wrenches where the two optima differ by more than `SOAK_TOL` but
+    /// clarabel's `s` lies outside the native solver's certified interval (so clarabel is the one
+    /// off: its forces do not quite balance, or it stopped short of the optimum).
+    pub certified: u64,
+    /// In the exact soak: wrenches where clarabel gives no answer, a wrong status or an answer
+    /// that fails `verify`, and the native solver's answer is certified (forces that pass
+    /// `verify` with a dual bound within `GAP_TOL`, or an infeasibility certificate that
+    /// `sfc_core` accepts, against which clarabel's `s` is at or above the amplification limit).
+    pub clarabel_wrong: u64,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
 }
@@ -74,6 +84,8 @@ struct Part {
     inf: u64,
     conditioned: u64,
     kappa_max: f64,
+    certified: u64,
+    clarabel_wrong: u64,
     out: Vec<Disagreement>,
 }
 
@@ -84,8 +96,100 @@ impl Part {
         self.inf += p.inf;
         self.conditioned += p.conditioned;
         self.kappa_max = self.kappa_max.max(p.kappa_max);
+        self.certified += p.certified;
+        self.clarabel_wrong += p.clarabel_wrong;
         self.out.extend(p.out);
     }
+}
+
+/// The case of `seed`, or the part that says why there is none.
+fn case_of(seed: u64) -> Result<hard::HardCase, Part> {
+    hard::case(seed).map_err(|e| Part {
+        out: vec![Disagreement {
+            seed,
+            wrench: 0,
+            family: Family::ALL[(seed % 5) as usize],
+            detail: format!("case not built: {e}"),
+        }],
+        ..Part::default()
+    })
+}
+
+/// One hard case through the native exact solver and clarabel (at `1e-12`).
+fn one_exact(seed: u64) -> Part {
+    let case = match case_of(seed) {
+        Ok(c) => c,
+        Err(p) => return p,
+    };
+    let mut part = Part::default();
+    let mut native = sfc_socp::Native::new(case.contacts.clone());
+    let mut clarabel = match sfc_socp::Clarabel::with_tolerance(case.contacts.clone(), 1e-12) {
+        Ok(c) => c,
+        Err(e) => {
+            part.out.push(Disagreement {
+                seed,
+                wrench: 0,
+                family: case.family,
+                detail: format!("clarabel not built: {e}"),
+            });
+            return part;
+        }
+    };
+    for (i, w) in case.wrenches.iter().enumerate() {
+        part.n += 1;
+        let n = native.distribute(w);
+        let c = clarabel.distribute(w);
+        let judged = |d: &Result<Distribution, DistributeError>| match d {
+            Ok(d) => verify(&case.contacts, w, d, Tolerance::uniform(SOAK_TOL))
+                .map(|_| Some(d.s))
+                .map_err(|e| format!("answer fails verify: {e}")),
+            Err(DistributeError::Infeasible) => Ok(None),
+            Err(e) => Err(format!("error: {e}")),
+        };
+        let mut push = |detail: String| {
+            part.out.push(Disagreement {
+                seed,
+                wrench: i,
+                family: case.family,
+                detail,
+            })
+        };
+        match (judged(&n), judged(&c)) {
+            (Ok(Some(a)), Ok(Some(b))) => {
+                if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
+                    part.opt += 1;
+                } else if native
+                    .bounds()
+                    .is_some_and(|(lower, upper)| b < lower || b > upper)
+                {
+                    part.opt += 1;
+                    part.certified += 1;
+                } else {
+                    push(format!("s differs: native {a:e}, clarabel {b:e}"));
+                }
+            }
+            (Ok(None), Ok(None)) => part.inf += 1,
+            // Clarabel off, native certified: an optimum (verified, with its dual bound), or
+            // "cannot be balanced" by a certificate the core accepts, with clarabel's forces at
+            // or beyond the amplification limit that certificate proves.
+            (Ok(Some(_)), _) if native.bounds().is_some() => part.clarabel_wrong += 1,
+            (Ok(None), b)
+                if native.certificate().is_some_and(|u| {
+                    sfc_core::certifies_infeasible(&case.contacts, w, &u).is_ok()
+                }) && matches!(b, Err(_) | Ok(Some(_))) =>
+            {
+                let limit = sfc_core::MAX_AMPLIFICATION * sfc_core::wrench_size(&case.contacts, w);
+                match b {
+                    Ok(Some(s)) if s < limit * (1.0 - SOAK_TOL) => push(format!(
+                        "native infeasible, clarabel {s:e} below the limit {limit:e}"
+                    )),
+                    _ => part.clarabel_wrong += 1,
+                }
+            }
+            (a, b) => push(format!("native {a:?}, clarabel {b:?}")),
+        }
+    }
+    part
 }
 
 fn one(seed: u64, backend: &str) -> Part {
@@ -173,6 +277,8 @@ fn one(seed: u64, backend: &str) -> Part {
         inf,
         conditioned,
         kappa_max,
+        certified: 0,
+        clarabel_wrong: 0,
         out,
     }
 }
@@ -180,6 +286,21 @@ fn one(seed: u64, backend: &str) -> Part {
 /// Runs seeds `first..first + cases` through polar and `backend`.
 pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> SoakReport {
     progress.stage(&format!("soak: polar against l1lp-{backend}"), cases);
+    run_with(first, cases, progress, &|seed| one(seed, backend))
+}
+
+/// Runs seeds `first..first + cases` through the exact problem's native backend and clarabel.
+pub fn run_exact(first: u64, cases: u64, progress: &dyn Progress) -> SoakReport {
+    progress.stage("soak: socp native against clarabel", cases);
+    run_with(first, cases, progress, &one_exact)
+}
+
+fn run_with(
+    first: u64,
+    cases: u64,
+    progress: &dyn Progress,
+    one: &(dyn Fn(u64) -> Part + Sync),
+) -> SoakReport {
     let chunk = 256u64;
     let starts: Vec<u64> = (0..cases.div_ceil(chunk))
         .map(|c| first + c * chunk)
@@ -190,7 +311,7 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
             let end = (s + chunk).min(first + cases);
             let mut acc = Part::default();
             for seed in s..end {
-                acc.merge(one(seed, backend));
+                acc.merge(one(seed));
                 progress.tick();
             }
             acc
@@ -209,6 +330,8 @@ pub fn run(first: u64, cases: u64, backend: &str, progress: &dyn Progress) -> So
     report.infeasible = all.inf;
     report.conditioned = all.conditioned;
     report.kappa_max = all.kappa_max;
+    report.certified = all.certified;
+    report.clarabel_wrong = all.clarabel_wrong;
     report.disagreements = all.out;
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report

@@ -39,7 +39,11 @@ fn sweep_rows() -> Vec<SweepRow> {
     sweep::run(
         &config,
         &sets,
-        &[Method::PolarCold, Method::L1lp("microlp"), Method::Socp("native")],
+        &[
+            Method::PolarCold,
+            Method::L1lp("microlp"),
+            Method::Socp("native"),
+        ],
         &Silent,
     )
 }
@@ -201,7 +205,11 @@ fn pareto_front_keeps_only_undominated_cells() {
 #[test]
 fn scaling_fits_every_method_and_every_answer_verifies() {
     let config = tiny();
-    let rows = sfc_study::scaling::run(&config, &[Method::PolarCold, Method::Socp("native")], &Silent);
+    let rows = sfc_study::scaling::run(
+        &config,
+        &[Method::PolarCold, Method::Socp("native")],
+        &Silent,
+    );
     assert!(
         rows.iter().all(|r| r.failures == 0 && r.ml <= 200),
         "{rows:?}"

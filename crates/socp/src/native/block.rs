@@ -55,13 +55,12 @@ pub(crate) const PACKED: [(usize, usize); 21] = {
     out
 };
 
-/// `A^T J A`, packed.
-fn j_gram<const N: usize>(a: &[V6; N]) -> Packed {
+/// `A_t^T A_t` of the tail rows `a_1 .. a_{N-1}`, packed.
+fn tail_gram<const N: usize>(a: &[V6; N]) -> Packed {
     let mut out = [0.0; 21];
     for (k, &(i, j)) in PACKED.iter().enumerate() {
-        out[k] = a[0][i] * a[0][j];
         for row in &a[1..] {
-            out[k] -= row[i] * row[j];
+            out[k] += row[i] * row[j];
         }
     }
     out
@@ -161,8 +160,8 @@ pub(crate) struct Corrector {
 pub(crate) struct Block<const N: usize> {
     /// The block's rows (scaled, in the iteration's coordinates: see `Metric`).
     a: [V6; N],
-    /// `A^T J A`, packed.
-    aja: Packed,
+    /// `A_t^T A_t` of the tail rows, packed.
+    tail_gram: Packed,
     /// The length of the normal row before the change of coordinates.
     rho: f64,
     s: [f64; N],
@@ -182,7 +181,7 @@ impl<const N: usize> Block<N> {
     pub(crate) fn new(a: [V6; N]) -> Self {
         Block {
             a,
-            aja: j_gram(&a),
+            tail_gram: tail_gram(&a),
             rho: a[0].iter().map(|v| v * v).sum::<f64>().sqrt(),
             s: unit(),
             z: unit(),
@@ -203,7 +202,7 @@ impl<const N: usize> Block<N> {
     /// Replaces the rows (after a change of coordinates of `u`-space).
     pub(crate) fn set_rows(&mut self, a: [V6; N]) {
         self.a = a;
-        self.aja = j_gram(&a);
+        self.tail_gram = tail_gram(&a);
     }
 
     /// The start's first half: `s = e`, `z = A c`, the least-norm forces balancing `c` (the
@@ -226,6 +225,35 @@ impl<const N: usize> Block<N> {
     pub(crate) fn load(&self, x: &V6) -> f64 {
         let ax = times(&self.a, x);
         ax[0] + tail(&ax)
+    }
+
+    /// `h += A^T V^-1 A` in the spectral form of `V^-1` ([`Scaling::spectrum`]): with
+    /// `t = A_t^T w_hat` and `q_+- = (a_0 -+ t) / sqrt 2`,
+    /// `beta^-2 ((w_0 + r)^2 q_+ q_+^T + (w_0 + r)^-2 q_- q_-^T + A_t^T A_t - t t^T)`, a sum of
+    /// positive semidefinite terms each computed to its own relative accuracy. (The shorter
+    /// `beta^-2 (2 p p^T - A^T J A)` cancels its large terms, and near the optimum the sum came
+    /// out indefinite: a ring of four fingers with `mu = 1e-3`, hard case 269.)
+    #[inline(always)]
+    fn add_hessian(&self, h: &mut Packed) {
+        let ib2 = self.sc.inv_beta2();
+        let a0 = &self.a[0];
+        if N == 1 {
+            for (k, &(i, j)) in PACKED.iter().enumerate() {
+                h[k] += ib2 * a0[i] * a0[j];
+            }
+            return;
+        }
+        let (hat, big) = self.sc.spectrum();
+        let mut t = [0.0; 6];
+        add_transpose(&self.a, &hat, &mut t);
+        let f = std::f64::consts::FRAC_1_SQRT_2;
+        let qp: V6 = std::array::from_fn(|c| (a0[c] - t[c]) * f);
+        let qm: V6 = std::array::from_fn(|c| (a0[c] + t[c]) * f);
+        let (lp, lm) = (ib2 * big, ib2 / big);
+        for (k, &(i, j)) in PACKED.iter().enumerate() {
+            h[k] +=
+                lp * qp[i] * qp[j] + lm * qm[i] * qm[j] + ib2 * (self.tail_gram[k] - t[i] * t[j]);
+        }
     }
 
     /// `acc += A^T V^-1 r = beta^-2 (2 p (J w)^T r - A^T J r)`, `p = A^T J w`.
@@ -271,12 +299,9 @@ impl<const N: usize> Block<N> {
             return;
         };
         self.sc = sc;
+        self.add_hessian(&mut acc.h);
         let mut p = [0.0; 6];
         add_transpose(&self.a, &sc.jw(), &mut p);
-        let ib2 = sc.inv_beta2();
-        for (k, &(i, j)) in PACKED.iter().enumerate() {
-            acc.h[k] += ib2 * (2.0 * p[i] * p[j] - self.aja[k]);
-        }
         self.add_schur_rhs(&p, &self.rz, &mut acc.rz);
         self.ql = sc.lambda_div(&unit());
         add_transpose(&self.a, &sc.w_inv(&self.ql), &mut acc.ql);
@@ -369,7 +394,11 @@ mod tests {
         add_transpose(&b.a, &b.sc.v_inv(&times(&b.a, &x)), &mut op);
         for i in 0..6 {
             let hx: f64 = (0..6).map(|j| h[i][j] * x[j]).sum();
-            assert!((hx - op[i]).abs() < 1e-12 * (1.0 + hx.abs()), "{hx} {}", op[i]);
+            assert!(
+                (hx - op[i]).abs() < 1e-12 * (1.0 + hx.abs()),
+                "{hx} {}",
+                op[i]
+            );
         }
     }
 }

@@ -213,6 +213,26 @@ impl<const N: usize> Scaling<N> {
         out
     }
 
+    /// The spectrum of `V^-1 = beta^-2 (2 (J w)(J w)^T - J)`, for `N >= 2`: with `r = |w_1|` and
+    /// `w_hat = w_1 / r`, the eigenvalues are `beta^-2 (w_0 + r)^2` along `(1, -w_hat)`,
+    /// `beta^-2 (w_0 - r)^2 = beta^-2 / (w_0 + r)^2` along `(1, w_hat)`, and `beta^-2` on the
+    /// rest of the tail. Returns `(w_hat, (w_0 + r)^2)`.
+    #[inline(always)]
+    pub(crate) fn spectrum(&self) -> ([f64; N], f64) {
+        let r = tail_norm(&self.w);
+        let mut hat = [0.0; N];
+        if r > 0.0 {
+            let ir = 1.0 / r;
+            for k in 1..N {
+                hat[k] = self.w[k] * ir;
+            }
+        } else if N > 1 {
+            hat[1] = 1.0;
+        }
+        let big = self.w[0] + r;
+        (hat, big * big)
+    }
+
     /// `beta^-2`.
     #[inline(always)]
     pub(crate) fn inv_beta2(&self) -> f64 {
@@ -303,7 +323,9 @@ mod tests {
     use super::*;
 
     fn close<const N: usize>(a: &[f64; N], b: &[f64; N], tol: f64) -> bool {
-        a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol * (1.0 + y.abs()))
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= tol * (1.0 + y.abs()))
     }
 
     #[test]
@@ -343,7 +365,11 @@ mod tests {
     #[test]
     fn max_step_lands_on_the_boundary() {
         let x = [2.0, 0.5, -0.3, 0.1];
-        for d in [[-1.0, 0.2, 0.4, 0.0], [0.0, 3.0, 0.0, 0.0], [-0.5, -3.0, 1.0, 2.0]] {
+        for d in [
+            [-1.0, 0.2, 0.4, 0.0],
+            [0.0, 3.0, 0.0, 0.0],
+            [-0.5, -3.0, 1.0, 2.0],
+        ] {
             let a = max_step(&x, det(&x), &d);
             let y: [f64; 4] = std::array::from_fn(|k| x[k] + a * d[k]);
             assert!(det(&y).abs() < 1e-12 && y[0] >= -1e-15, "{d:?} {a} {y:?}");

@@ -196,9 +196,6 @@ pub(crate) fn iterate(
         let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
         let cx = dot6(c, &x);
         let mu = f.sz / nu;
-        if super::trace() {
-            eprintln!("it {it} mu {mu:.3e} cx {cx:.9e} ez {:.9e} |rx| {:.3e} alpha {alpha:.3}", f.ez, norm(&rx));
-        }
 
         // Certificates, each checked on the iterate itself. x is kept primal feasible, so its
         // loads are below 1 but for round-off; x / max(1, load) lies in the polar set, and its
@@ -216,12 +213,14 @@ pub(crate) fn iterate(
             }
             // Optimal: the forces z balance c to FEAS_TOL, and their s is within GAP_TOL of it.
             if feasible && upper - lower <= GAP_TOL * upper {
-                return (Ok(End::Optimal), it);
+                return (Ok(End::Optimal { lower }), it);
             }
         }
         if !f.interior {
             return (
-                Err(failed("an iterate left the cone (round-off at its boundary)")),
+                Err(failed(
+                    "an iterate left the cone (round-off at its boundary)",
+                )),
                 it,
             );
         }
@@ -251,16 +250,25 @@ pub(crate) fn iterate(
         dx = newton.solve(&g);
         let mut t = Third::default();
         each_block!(blocks, b => b.third(&dx, &k, &mut t));
-        // Refinement against the first row, A^T dz = r1.
+        // Refinement against the first row, A^T dz = r1, while it helps: a correction that
+        // makes the residual larger (the Schur complement's round-off exceeds what it corrects)
+        // is taken back.
         let mut last = f64::INFINITY;
-        for _ in 0..REFINE_STEPS {
+        let mut previous = dx;
+        for _ in 0..=REFINE_STEPS {
             let res: V6 = std::array::from_fn(|i| r1[i] - t.atdz[i]);
             let r = norm(&res);
-            if super::trace() { eprintln!("  refine {:.2e} of r1, {:.2e} of terms", r / norm(&r1), r / t.atdz_terms); }
-            if r <= REFINE_REL * norm(&r1) || r <= REFINE_FLOOR * t.atdz_terms || r > 0.5 * last {
+            if r > last {
+                dx = previous;
+                t = Third::default();
+                each_block!(blocks, b => b.third(&dx, &k, &mut t));
+                break;
+            }
+            if r <= REFINE_REL * norm(&r1) || r <= REFINE_FLOOR * t.atdz_terms {
                 break;
             }
             last = r;
+            previous = dx;
             dx = axpy(1.0, &newton.solve(&res), &dx);
             t = Third::default();
             each_block!(blocks, b => b.third(&dx, &k, &mut t));

@@ -89,7 +89,7 @@ pub const GAP_TOL: f64 = 1e-9;
 /// The equilibrium residual of the forces at which a solve may stop, relative to the terms it
 /// sums: `|D (sum_i G_i f_i + w_ext)| <= FEAS_TOL (|D w_ext| + sum_blocks |D G f_block|)`, moment
 /// rows over the grasp's characteristic length as in [`sfc_core::verify`].
-pub const FEAS_TOL: f64 = 1e-10;
+pub const FEAS_TOL: f64 = 1e-9;
 
 /// Iterations before a solve gives up (`NotConverged`); a well-posed solve needs 8 to 20.
 pub const MAX_ITER: u32 = 100;
@@ -115,16 +115,30 @@ impl Blocks {
 /// Where a contact's force is read from.
 #[derive(Debug, Clone, Copy)]
 enum Layout {
-    Frictionless { lin: usize },
-    Point { soc: usize, mu: f64 },
-    SoftLinear { soc: usize, spin: usize, mu: f64, mu_s: f64 },
-    SoftElliptic { soc: usize, mu: f64, mu_s: f64 },
+    Frictionless {
+        lin: usize,
+    },
+    Point {
+        soc: usize,
+        mu: f64,
+    },
+    SoftLinear {
+        soc: usize,
+        spin: usize,
+        mu: f64,
+        mu_s: f64,
+    },
+    SoftElliptic {
+        soc: usize,
+        mu: f64,
+        mu_s: f64,
+    },
 }
 
 /// Singular values of the stacked block rows below this fraction of the largest are round-off:
 /// the grasp cannot act in their directions (frictionless fingers whose normals meet at the
 /// origin have moment rows of size 1e-16).
-pub const RANK_TOL: f64 = 1e-12;
+pub const RANK_TOL: f64 = 1e-14;
 
 /// The metric of `u`-space in which the iteration works: from the singular value decomposition
 /// `A = U Sigma V^T` of the stacked block rows (scaled), the coordinates
@@ -152,7 +166,10 @@ impl Metric {
         if rows.is_empty() {
             return identity;
         }
-        let m = nalgebra::DMatrix::from_fn(rows.len(), 6, |i, j| rows[i][j]);
+        // At least 6 rows (zero rows change nothing): nalgebra's right singular vectors of a
+        // wide matrix are not orthogonal to its rows to round-off (one soft finger, 4 rows).
+        let n = rows.len().max(6);
+        let m = nalgebra::DMatrix::from_fn(n, 6, |i, j| rows.get(i).map_or(0.0, |r| r[j]));
         let svd = m.svd(false, true);
         let Some(vt) = svd.v_t else {
             return identity;
@@ -252,8 +269,9 @@ impl Metric {
 
 /// How a solve of the normalized problem ended.
 enum End {
-    /// `y`, `z` are optimal to the tolerances.
-    Optimal,
+    /// `y`, `z` are optimal to the tolerances; `lower` is the certified bound `c^T y / max(1,
+    /// load)` (normalized units).
+    Optimal { lower: f64 },
     /// `y` (the iteration's coordinates) lies in the exact polar set with an objective at the
     /// amplification limit.
     Infeasible(V6),
@@ -272,6 +290,8 @@ pub struct Native {
     metric: Metric,
     /// The last solve's `y`.
     state: State,
+    /// The last optimal solve's certified bounds on the exact least `s`.
+    bounds: Option<(f64, f64)>,
     /// The last infeasible wrench's certificate, in the original units.
     certificate: Option<Wrench>,
 }
@@ -345,6 +365,7 @@ impl Native {
             blocks,
             scale,
             state: State::start(),
+            bounds: None,
             certificate: None,
         }
     }
@@ -352,6 +373,14 @@ impl Native {
     /// The contacts.
     pub fn contacts(&self) -> &[Contact] {
         &self.contacts
+    }
+
+    /// The certified bounds `(lower, s)` of the last optimal solve: a point of the exact polar
+    /// set with objective `lower` proves `s_exact >= lower` (weak duality); the forces returned,
+    /// in the exact cones and balancing the wrench to [`FEAS_TOL`], have `s`. `s - lower <=
+    /// GAP_TOL s`.
+    pub fn bounds(&self) -> Option<(f64, f64)> {
+        self.bounds
     }
 
     /// The certificate of the last wrench found infeasible: a `u` (in the wrench's dual units,
@@ -393,7 +422,12 @@ impl Native {
                     let z = b.b3[soc].z();
                     [z[0] * t, mu * z[1] * t, mu * z[2] * t, 0.0]
                 }
-                Layout::SoftLinear { soc, spin, mu, mu_s } => {
+                Layout::SoftLinear {
+                    soc,
+                    spin,
+                    mu,
+                    mu_s,
+                } => {
                     let z = b.b3[soc].z();
                     let y = b.b2[spin].z();
                     [
@@ -429,10 +463,12 @@ impl Distributor for Native {
             return Err(DistributeError::NonFiniteWrench);
         }
         self.certificate = None;
+        self.bounds = None;
         let m = self.contacts.len();
         let dc: V6 = std::array::from_fn(|i| -w_ext[i] * self.scale[i]);
         let size = dot6(&dc, &dc).sqrt();
         if size == 0.0 {
+            self.bounds = Some((0.0, 0.0));
             return Ok(Distribution {
                 s: 0.0,
                 forces: vec![[0.0; 4]; m],
@@ -469,21 +505,17 @@ impl Distributor for Native {
             wrench: size / scale,
         };
         self.state = State::start();
-        let (end, iterations) = ipm::iterate(
-            &mut self.blocks,
-            &mut self.state,
-            &c,
-            &self.metric,
-            &goal,
-        );
+        let (end, iterations) =
+            ipm::iterate(&mut self.blocks, &mut self.state, &c, &self.metric, &goal);
         match end? {
-            End::Optimal => {
+            End::Optimal { lower } => {
                 let forces: Vec<ContactForce> = self
                     .forces()
                     .into_iter()
                     .map(|f| f.map(|v| v * scale))
                     .collect();
                 let s = forces.iter().map(|f| f[0]).sum();
+                self.bounds = Some((lower * scale, s));
                 Ok(Distribution {
                     s,
                     forces,
@@ -501,9 +533,4 @@ impl Distributor for Native {
             }
         }
     }
-}
-
-fn trace() -> bool {
-    static T: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *T.get_or_init(|| std::env::var("SFC_TRACE").is_ok())
 }

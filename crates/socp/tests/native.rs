@@ -1,0 +1,135 @@
+//! The native exact solver against clarabel (an independent conic solver) on the agreement suite,
+//! and against the polar method's inscribed and circumscribed cones on which wrenches can be
+//! balanced; every answer judged by `verify` and every "infeasible" by its certificate.
+
+use sfc_core::{
+    Contact, DistributeError, Distributor, Grasp, Linearization, Tolerance, Wrench, verify,
+};
+use sfc_polar::Polar;
+use sfc_scenarios::suite;
+use sfc_socp::{Clarabel, GAP_TOL, Native};
+
+/// Native and clarabel agree to this (relative), or the certificates say which is right.
+const AGREE: f64 = 1e-8;
+
+fn cases() -> Vec<suite::Case> {
+    let mut cases = suite::flask_cases();
+    cases.extend(suite::random_cases(240));
+    cases.extend(suite::ring_cases());
+    cases
+}
+
+/// The independent check of an infeasibility certificate (`sfc_core`'s, the one judge).
+fn certifies(contacts: &[Contact], w: &Wrench, u: &Wrench) -> Result<(), String> {
+    sfc_core::certifies_infeasible(contacts, w, u).map_err(|e| e.to_string())
+}
+
+#[test]
+fn native_equals_clarabel_on_the_agreement_suite_or_its_certificates_say_why() {
+    let (mut compared, mut infeasible) = (0, 0);
+    let mut listed = Vec::new();
+    for case in cases() {
+        let mut native = Native::new(case.contacts.clone());
+        let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("builds");
+        for (i, w) in case.wrenches.iter().enumerate() {
+            let n = native.distribute(w);
+            let c = clarabel.distribute(w);
+            match (&n, &c) {
+                (Ok(n), Ok(c)) => {
+                    compared += 1;
+                    if let Err(e) = verify(&case.contacts, w, n, Tolerance::default()) {
+                        panic!("{} #{i}: native fails verify: {e}", case.label);
+                    }
+                    let (lower, upper) = native.bounds().expect("an optimum has bounds");
+                    assert!(upper - lower <= GAP_TOL * upper.max(f64::MIN_POSITIVE) + 1e-300);
+                    if (n.s - c.s).abs() > AGREE * c.s.max(f64::MIN_POSITIVE) {
+                        // Clarabel's s below native's certified lower bound means its forces do
+                        // not quite balance; above native's s, it is not optimal.
+                        let native_right = c.s < lower || c.s > upper;
+                        assert!(
+                            native_right,
+                            "{} #{i}: native {} (certified >= {lower}), clarabel {}",
+                            case.label, n.s, c.s
+                        );
+                        listed.push(format!(
+                            "{} #{i}: native {} clarabel {}",
+                            case.label, n.s, c.s
+                        ));
+                    }
+                }
+                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {
+                    infeasible += 1;
+                    let u = native
+                        .certificate()
+                        .expect("infeasible carries a certificate");
+                    if let Err(e) = certifies(&case.contacts, w, &u) {
+                        panic!("{} #{i}: certificate refused: {e}", case.label);
+                    }
+                }
+                _ => panic!("{} #{i}: native {n:?}, clarabel {c:?}", case.label),
+            }
+        }
+    }
+    // The cases where the two differ by more than AGREE, native certified the more accurate.
+    for l in &listed {
+        println!("{l}");
+    }
+    assert!(
+        compared > 3000 && infeasible > 500,
+        "{compared} {infeasible}"
+    );
+    assert!(
+        listed.len() * 100 < compared,
+        "{} of {compared}",
+        listed.len()
+    );
+}
+
+#[test]
+fn what_the_exact_cones_cannot_balance_no_inscribed_cone_can_and_circumscribed_cones_agree() {
+    for case in cases().into_iter().step_by(4) {
+        let mut native = Native::new(case.contacts.clone());
+        let lin = Linearization::new(case.j, case.k).expect("valid");
+        let grasp = |l: Linearization| Grasp::new(case.contacts.clone(), l).expect("valid");
+        let mut inner = Polar::new(grasp(lin));
+        let mut outer = Polar::new(grasp(lin.circumscribed()));
+        for (i, w) in case.wrenches.iter().enumerate() {
+            let n = native.distribute(w);
+            let (p, q) = (inner.distribute(w), outer.distribute(w));
+            match &n {
+                Err(DistributeError::Infeasible) => assert!(
+                    matches!(p, Err(DistributeError::Infeasible)),
+                    "{} #{i}: exact infeasible, inscribed {p:?}",
+                    case.label
+                ),
+                Ok(d) => {
+                    if let Ok(p) = &p {
+                        assert!(d.s <= p.s * (1.0 + 1e-8), "{} #{i}", case.label);
+                    }
+                    // The circumscribed cones contain the exact ones.
+                    let q = q.unwrap_or_else(|e| panic!("{} #{i}: outer {e}", case.label));
+                    assert!(q.s <= d.s * (1.0 + 1e-8), "{} #{i}", case.label);
+                }
+                Err(e) => panic!("{} #{i}: native {e}", case.label),
+            }
+        }
+    }
+}
+
+#[test]
+fn zero_wrench_needs_no_force_and_a_rank_deficient_grasp_refuses_what_it_cannot_make() {
+    // Six frictionless fingers on a sphere: their moments are round-off (normals through the
+    // centre), so a pure moment cannot be balanced, with a certificate; a force can.
+    let cases = suite::random_cases(300);
+    let case = cases
+        .iter()
+        .find(|c| c.label.contains("[Frictionless]") && c.contacts.len() >= 6)
+        .expect("a frictionless grasp");
+    let mut native = Native::new(case.contacts.clone());
+    let zero = native.distribute(&Wrench::zeros()).expect("zero wrench");
+    assert_eq!(zero.s, 0.0);
+    let moment = Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, 40.0);
+    assert_eq!(native.distribute(&moment), Err(DistributeError::Infeasible));
+    let u = native.certificate().expect("certificate");
+    certifies(&case.contacts, &moment, &u).expect("the certificate holds");
+}
