@@ -476,6 +476,79 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
     }
     o.push('\n');
 
+    // The exact reference.
+    let _ = writeln!(
+        o,
+        "## The exact reference: native against clarabel, and where linearizing stops paying\n\n\
+         The exact least `s` of every wrench comes from the native solver (`sfc-socp`'s interior \
+         point in the six dual variables, stopped only on its certificates: relative gap at most \
+         {:e}, equilibrium residual at most {:e}). On every {}-th grasp of each set it is checked \
+         against clarabel (a general conic solver, tolerance 1e-12):\n\n\
+         | scenario | model | compared | infeasible for both | largest relative difference | status mismatches |\n\
+         |---|---|---|---|---|---|",
+        sfc_socp::GAP_TOL,
+        sfc_socp::FEAS_TOL,
+        sfc_study::sweep::CROSSCHECK_STRIDE,
+    );
+    for c in &study.crosscheck {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {:.1e} | {} |",
+            c.scenario, c.model, c.compared, c.infeasible, c.max_rel, c.mismatches
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nMedian time per solve of the exact answer against the linearized one: the cells of the polar \
+         method (cold) that are cheaper than the exact answer, and the finest of them. Right of the \
+         dashed lines in `accuracy-vs-cost` a linearization costs more than the exact answer.\n\n\
+         | scenario | model | exact, native | exact, clarabel | polar cells cheaper than native | finest such cell (edges per contact) |\n\
+         |---|---|---|---|---|---|"
+    );
+    let mut keys: Vec<(&str, &str)> = study
+        .sweep
+        .iter()
+        .filter(|r| r.method == "socp")
+        .map(|r| (r.scenario.as_str(), r.model.as_str()))
+        .collect();
+    keys.dedup();
+    for (scenario, model) in keys {
+        let of = |m: &str| {
+            study
+                .sweep
+                .iter()
+                .find(|r| r.scenario == scenario && r.model == model && r.method == m)
+                .and_then(|r| r.time_median_ns)
+        };
+        let (Some(native), clarabel) = (of("socp"), of("socp-clarabel")) else {
+            continue;
+        };
+        let polar: Vec<&SweepRow> = study
+            .sweep
+            .iter()
+            .filter(|r| r.scenario == scenario && r.model == model && r.method == "polar")
+            .collect();
+        let cheaper: Vec<&&SweepRow> = polar
+            .iter()
+            .filter(|r| r.time_median_ns.is_some_and(|t| t < native))
+            .collect();
+        let finest = cheaper
+            .iter()
+            .max_by_key(|r| r.edges_per_contact.unwrap_or(0))
+            .map_or("none".to_string(), |r| {
+                format!("{} ({})", cell(r), r.edges_per_contact.unwrap_or(0))
+            });
+        let _ = writeln!(
+            o,
+            "| {scenario} | {model} | {} | {} | {} of {} | {finest} |",
+            us(Some(native)),
+            us(clarabel),
+            cheaper.len(),
+            polar.len()
+        );
+    }
+    o.push('\n');
+
     // Checks.
     let failures: usize = study.sweep.iter().map(|r| r.failures).sum();
     let infeasible: usize = study.sweep.iter().map(|r| r.infeasible).sum();
@@ -503,7 +576,7 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
          - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as DIGEST.md) in both soft models; \
          random families per model (point, soft-linear, soft-elliptic) on a sphere, a cylinder and a box, seeded, \
          kept only if force-closure with the coarsest cones (J = 3, K = 1); random wrenches (forces to 2 N, moments to 80 N mm).\n\
-         - Excess: `s / s_exact - 1` per wrench against the exact SOCP (clarabel, tolerance 1e-10) on the same wrench; the polar rows use every wrench of a set, the other methods the timed ones (`accuracy_samples`).\n\
+         - Excess: `s / s_exact - 1` per wrench against the exact answer (the native solver, checked against clarabel above) on the same wrench; the polar rows use every wrench of a set, the other methods the timed ones (`accuracy_samples`).\n\
          - Time: median per solve, measured in-process around the solve only (set-up, which depends only on the grasp, is excluded for every method alike); \
          fast solves are timed in chunks of about 50 us so the clock's cost is negligible. `polar` is cold (every wrench from the grasp's precomputed start vertices), \
          `polar-warm` starts from the previous wrench's optimum.\n\

@@ -434,10 +434,24 @@ impl Chart for AccuracyVsCost<'_> {
             ),
         ];
         let (ylo, yhi) = log_range(rows.iter().filter_map(|r| r.excess_p95));
+        // The exact method's median time per model: cells right of it cost more than the exact
+        // answer.
+        let exact: Vec<(String, f64)> = self
+            .rows
+            .iter()
+            .filter(|r| r.scenario == self.scenario && r.method == "socp")
+            .filter_map(|r| Some((r.model.clone(), r.time_median_ns? / 1e3)))
+            .filter(|(_, t)| *t > 0.0)
+            .collect();
         for (pi, (area, (title, xdesc, cost))) in
             root.split_evenly((1, 2)).iter().zip(panels).enumerate()
         {
-            let (xlo, xhi) = log_range(rows.iter().filter_map(cost));
+            let extra: Vec<f64> = if pi == 0 {
+                exact.iter().map(|e| e.1).collect()
+            } else {
+                Vec::new()
+            };
+            let (xlo, xhi) = log_range(rows.iter().filter_map(cost).chain(extra));
             let mut chart = ChartBuilder::on(area)
                 .caption(title, (FONT, 20))
                 .margin(15)
@@ -506,6 +520,21 @@ impl Chart for AccuracyVsCost<'_> {
                     + Text::new(name, (8, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
+                for (model, t) in &exact {
+                    let style = model_color(model).stroke_width(2);
+                    let dashes = (0..24).map(|k| {
+                        let (a, b) = (ylo.ln(), yhi.ln());
+                        let y0 = (a + (b - a) * (2 * k) as f64 / 48.0).exp();
+                        let y1 = (a + (b - a) * (2 * k + 1) as f64 / 48.0).exp();
+                        PathElement::new(vec![(*t, y0), (*t, y1)], style)
+                    });
+                    chart
+                        .draw_series(dashes)?
+                        .label(format!("{model}: exact answer's time (native SOCP)"))
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 8, y)], style)
+                        });
+                }
                 legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
             }
         }

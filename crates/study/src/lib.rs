@@ -59,6 +59,8 @@ pub struct Study {
     pub flask: Vec<flask::FlaskRow>,
     /// Flask points left out of `flask` because an answer failed.
     pub flask_failures: usize,
+    /// The exact reference (native) against clarabel on a sample of every set.
+    pub crosscheck: Vec<sweep::CrossCheck>,
 }
 
 /// Runs the whole study with every method compiled in.
@@ -66,6 +68,9 @@ pub fn run(config: &Config, progress: &dyn Progress) -> Study {
     let methods = Method::all();
     let sets = sets::sets(config);
     let sweep = sweep::run(config, &sets, &methods, progress);
+    progress.stage("exact reference against clarabel (sample)", 1);
+    let crosscheck = sweep::crosscheck(&sets);
+    progress.tick();
     let recommend = recommend::recommend(&sweep);
     progress.stage("flask forces", 1);
     let (flask, flask_failures) = flask::run(config);
@@ -77,5 +82,6 @@ pub fn run(config: &Config, progress: &dyn Progress) -> Study {
         recommend,
         flask,
         flask_failures,
+        crosscheck,
     }
 }

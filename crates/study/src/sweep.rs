@@ -97,6 +97,73 @@ pub fn exact(set: &Set) -> Exact {
     }
 }
 
+/// The native exact solver against clarabel (at `1e-12`) on a sample of a set: the study's
+/// reference checked by an independent conic solver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrossCheck {
+    /// `flask` or `random`.
+    pub scenario: String,
+    /// The set's model.
+    pub model: String,
+    /// Wrenches both solved (optimal).
+    pub compared: usize,
+    /// Wrenches both found infeasible.
+    pub infeasible: usize,
+    /// The largest `|s_native - s_clarabel| / s_clarabel` over `compared`.
+    pub max_rel: f64,
+    /// Wrenches where the two disagree on the status, or one failed.
+    pub mismatches: usize,
+}
+
+/// Every `CROSSCHECK_STRIDE`-th instance of a set is cross-checked with clarabel.
+pub const CROSSCHECK_STRIDE: usize = 4;
+
+/// The cross-check of every set (sample: every [`CROSSCHECK_STRIDE`]-th instance, every wrench).
+pub fn crosscheck(sets: &[Set]) -> Vec<CrossCheck> {
+    sets.iter()
+        .map(|set| {
+            let parts: Vec<(usize, usize, f64, usize)> = set
+                .instances
+                .par_iter()
+                .step_by(CROSSCHECK_STRIDE)
+                .map(|inst| {
+                    let (mut n, mut inf, mut worst, mut bad) = (0, 0, 0.0_f64, 0);
+                    let mut native = Native::new(inst.contacts.clone());
+                    let Ok(mut clarabel) =
+                        sfc_socp::Clarabel::with_tolerance(inst.contacts.clone(), 1e-12)
+                    else {
+                        return (0, 0, 0.0, inst.wrenches.len());
+                    };
+                    for w in &inst.wrenches {
+                        let a = native.distribute_checked(&inst.contacts, w);
+                        let b = clarabel.distribute_checked(&inst.contacts, w);
+                        match (a, b) {
+                            (Answer::Solved(a), Answer::Solved(b)) => {
+                                n += 1;
+                                if a.s != b.s {
+                                    worst = worst
+                                        .max((a.s - b.s).abs() / b.s.abs().max(f64::MIN_POSITIVE));
+                                }
+                            }
+                            (Answer::Infeasible, Answer::Infeasible) => inf += 1,
+                            _ => bad += 1,
+                        }
+                    }
+                    (n, inf, worst, bad)
+                })
+                .collect();
+            CrossCheck {
+                scenario: set.scenario.to_string(),
+                model: model_name(set.model).to_string(),
+                compared: parts.iter().map(|p| p.0).sum(),
+                infeasible: parts.iter().map(|p| p.1).sum(),
+                max_rel: parts.iter().map(|p| p.2).fold(0.0, f64::max),
+                mismatches: parts.iter().map(|p| p.3).sum(),
+            }
+        })
+        .collect()
+}
+
 /// One answer, judged.
 enum Answer {
     Solved(Distribution),

@@ -238,8 +238,13 @@ impl<const N: usize> Block<N> {
         let ib2 = self.sc.inv_beta2();
         let a0 = &self.a[0];
         if N == 1 {
-            for (k, &(i, j)) in PACKED.iter().enumerate() {
-                h[k] += ib2 * a0[i] * a0[j];
+            let v: V6 = std::array::from_fn(|c| ib2 * a0[c]);
+            let mut k = 0;
+            for i in 0..6 {
+                for j in 0..=i {
+                    h[k + j] += v[i] * a0[j];
+                }
+                k += i + 1;
             }
             return;
         }
@@ -250,9 +255,15 @@ impl<const N: usize> Block<N> {
         let qp: V6 = std::array::from_fn(|c| (a0[c] - t[c]) * f);
         let qm: V6 = std::array::from_fn(|c| (a0[c] + t[c]) * f);
         let (lp, lm) = (ib2 * big, ib2 / big);
-        for (k, &(i, j)) in PACKED.iter().enumerate() {
-            h[k] +=
-                lp * qp[i] * qp[j] + lm * qm[i] * qm[j] + ib2 * (self.tail_gram[k] - t[i] * t[j]);
+        let sp: V6 = std::array::from_fn(|c| lp * qp[c]);
+        let sm: V6 = std::array::from_fn(|c| lm * qm[c]);
+        let st: V6 = std::array::from_fn(|c| ib2 * t[c]);
+        let mut k = 0;
+        for i in 0..6 {
+            for j in 0..=i {
+                h[k + j] += sp[i] * qp[j] + sm[i] * qm[j] + (ib2 * self.tail_gram[k + j] - st[i] * t[j]);
+            }
+            k += i + 1;
         }
     }
 
