@@ -294,6 +294,37 @@ fn every_method_solves_the_flask_and_agrees_on_the_opposed_fingers() {
 }
 
 #[test]
+fn socp_backends_native_and_clarabel_agree_and_native_is_the_default() {
+    let file = flask_file("11");
+    let default = json(&sfc(&["solve", "-", "--method", "socp"], Some(&file)));
+    let native = json(&sfc(
+        &["solve", "-", "--method", "socp", "--backend", "native"],
+        Some(&file),
+    ));
+    let clarabel = json(&sfc(
+        &["solve", "-", "--method", "socp", "--backend", "clarabel"],
+        Some(&file),
+    ));
+    assert_eq!(default["method"], "socp");
+    assert_eq!(clarabel["method"], "socp-clarabel");
+    for i in 0..11 {
+        let d = default["points"][i]["s"].as_f64().expect("s");
+        let n = native["points"][i]["s"].as_f64().expect("s");
+        let c = clarabel["points"][i]["s"].as_f64().expect("s");
+        assert_eq!(d, n);
+        assert!((n - c).abs() <= 1e-8 * c, "native {n}, clarabel {c}");
+    }
+    for backend in ["native", "clarabel"] {
+        let v = json(&sfc(
+            &["solve", "-", "--method", "socp", "--backend", backend],
+            Some(OPPOSED),
+        ));
+        let p = v["points"].as_array().expect("points");
+        assert_eq!(p[1]["status"], "infeasible", "{backend}");
+    }
+}
+
+#[test]
 fn a_backend_that_is_not_compiled_in_is_a_clear_error() {
     refused(
         &sfc(

@@ -73,7 +73,7 @@ pub fn certifies_infeasible(
     let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
     for (index, c) in contacts.iter().enumerate() {
         let load = c.model().polar_load(&c.dual(&uv));
-        if !(load <= 1.0 + LOAD_TOL) {
+        if load.is_nan() || load > 1.0 + LOAD_TOL {
             return Err(CertificateError::Outside {
                 what: "contact",
                 index,
@@ -96,7 +96,7 @@ pub fn certifies_infeasible_linearized(
     }
     for (index, col) in grasp.columns().iter().enumerate() {
         let load: f64 = (0..6).map(|i| col[i] * u[i]).sum();
-        if !(load <= 1.0 + LOAD_TOL) {
+        if load.is_nan() || load > 1.0 + LOAD_TOL {
             return Err(CertificateError::Outside {
                 what: "primitive wrench",
                 index,

@@ -97,7 +97,8 @@ impl<const N: usize> Scaling<N> {
     #[inline(always)]
     pub(crate) fn new(s: &[f64; N], z: &[f64; N]) -> Option<Self> {
         let (ds, dz) = (det(s), det(z));
-        if !(ds > 0.0 && dz > 0.0 && s[0] > 0.0 && z[0] > 0.0) {
+        let interior = ds > 0.0 && dz > 0.0 && s[0] > 0.0 && z[0] > 0.0;
+        if !interior {
             return None;
         }
         let (ns, nz) = (ds.sqrt(), dz.sqrt());

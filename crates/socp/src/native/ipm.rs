@@ -73,7 +73,7 @@ impl Newton {
             return None;
         }
         let dmax = (0..6).map(|i| h[i][i]).fold(0.0_f64, f64::max);
-        if !(dmax > 0.0) {
+        if dmax.is_nan() || dmax <= 0.0 {
             return None;
         }
         let mut l = [[0.0; 6]; 6];

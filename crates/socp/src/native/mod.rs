@@ -176,7 +176,7 @@ impl Metric {
         };
         let sv = &svd.singular_values;
         let smax = sv.iter().copied().fold(0.0_f64, f64::max);
-        if !(smax > 0.0 && smax.is_finite()) {
+        if smax.is_nan() || smax <= 0.0 || smax.is_infinite() {
             return identity;
         }
         let mut order: Vec<usize> = (0..sv.len()).collect();
