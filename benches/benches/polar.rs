@@ -1,8 +1,8 @@
 //! The polar method: the flask trajectory cold and warm, and the scaling family.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sfc_benches::{SCALING, bench_checked, paper_flask, scaling_case};
-use sfc_core::{Distributor, Tolerance};
+use sfc_benches::{SCALING, bench_checked, flask_case, paper_flask, scaling_case};
+use sfc_core::{Distributor, Model, Tolerance};
 use sfc_polar::Polar;
 
 fn flask(c: &mut Criterion) {
@@ -28,6 +28,13 @@ fn flask(c: &mut Criterion) {
         let id = BenchmarkId::from_parameter(name);
         bench_checked(&mut group, id, &mut p, &g, &wrenches, Tolerance::default());
     }
+    group.finish();
+    // The elliptic flask at the paper's cell, beside the exact answer's bench (socp.rs).
+    let (g, wrenches) = flask_case(Model::SoftElliptic { mu: 0.2, mu_s: 0.4 }, 10, 1);
+    let mut group = c.benchmark_group("flask-elliptic");
+    let mut p = Polar::new(g.clone()).warm_start(false);
+    let id = BenchmarkId::from_parameter("polar-cold");
+    bench_checked(&mut group, id, &mut p, &g, &wrenches, Tolerance::default());
     group.finish();
 }
 

@@ -573,7 +573,7 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
     let _ = writeln!(
         o,
         "## What the numbers mean\n\n\
-         - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as DIGEST.md) in both soft models; \
+         - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as docs/equations.md states) in both soft models; \
          random families per model (point, soft-linear, soft-elliptic) on a sphere, a cylinder and a box, seeded, \
          kept only if force-closure with the coarsest cones (J = 3, K = 1); random wrenches (forces to 2 N, moments to 80 N mm).\n\
          - Excess: `s / s_exact - 1` per wrench against the exact answer (the native solver, checked against clarabel above) on the same wrench; the polar rows use every wrench of a set, the other methods the timed ones (`accuracy_samples`).\n\

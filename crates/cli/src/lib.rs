@@ -1,4 +1,5 @@
-//! `sfc`: the command line of DESIGN.md (a contract). Every subcommand prints JSON on stdout;
+//! `sfc`: the command line (a contract: users' scripts rely on its flags and outputs). Every
+//! subcommand prints JSON on stdout;
 //! errors go to stderr as one line naming the field or flag, with exit status 2 for bad input and
 //! 1 for an internal failure.
 //!

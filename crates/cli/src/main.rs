@@ -1,4 +1,4 @@
-//! `sfc`: the command line of DESIGN.md; all of it is [`sfc_cli::run`].
+//! `sfc`: the command line; all of it is [`sfc_cli::run`].
 
 use std::io::Write;
 use std::process::ExitCode;

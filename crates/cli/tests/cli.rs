@@ -1,4 +1,5 @@
-//! The `sfc` binary against the contract of DESIGN.md: every test runs the real executable.
+//! The `sfc` binary against its contract (the flags and outputs users' scripts rely on): every
+//! test runs the real executable.
 
 use serde_json::Value;
 use std::io::Write;
@@ -68,7 +69,7 @@ fn scenario_flask_gives_the_check_value_at_t0() {
         .iter()
         .map(|x| x.as_f64().expect("number"))
         .collect();
-    // The file holds w_ext = -w; DIGEST.md's check value is w.
+    // The file holds w_ext = -w; the paper's check value (docs/equations.md) is w.
     let expect = [-0.3185, 0.0, 0.9328, 0.0, 0.2884, 0.0];
     for i in 0..6 {
         assert!((-w[i] - expect[i]).abs() < 5e-5, "{w:?}");
@@ -93,7 +94,7 @@ fn inspect_shows_36_primitive_wrenches_and_the_printed_grasp_matrices() {
     );
     let g2 = &v["contacts"][1]["grasp_matrix"];
     assert_eq!(v["contacts"][1]["edges"].as_u64(), Some(12));
-    // Row 4 of G_2 as DIGEST.md prints it: [-90.93, -13.86, 52.50, 0.50].
+    // Row 4 of G_2 as docs/equations.md prints it: [-90.93, -13.86, 52.50, 0.50].
     let row: Vec<f64> = (0..4).map(|k| g2[3][k].as_f64().expect("number")).collect();
     for (x, p) in row.iter().zip([-90.93, -13.86, 52.50, 0.50]) {
         assert!((x - p).abs() <= 0.005, "{row:?}");

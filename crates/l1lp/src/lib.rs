@@ -4,7 +4,7 @@
 //! minimize 1^T lambda   subject to   W lambda = -w_ext,  lambda >= 0
 //! ```
 //!
-//! (the dual of LP (24), DIGEST.md) handed to a general LP solver, one [`Distributor`] per
+//! (the dual of LP (24), docs/equations.md) handed to a general LP solver, one [`Distributor`] per
 //! backend: [`MicroLp`] (pure-Rust simplex, the default), [`Clarabel`] (pure-Rust interior point)
 //! and, with the cargo feature `highs`, `Highs` (HiGHS's dual simplex, C++).
 //!

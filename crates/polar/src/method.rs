@@ -8,7 +8,7 @@ use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wren
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Step4 {
     /// Eq. (20) `lambda_1 = -W_1^+ w_ext`; if that has a negative coefficient (possible when the
-    /// face of `Q` on `H` is not a simplex, DIGEST.md), take the LP's optimal basis instead and
+    /// face of `Q` on `H` is not a simplex, docs/equations.md), take the LP's optimal basis instead and
     /// count a correction. Always returns forces in the cones.
     #[default]
     Corrected,

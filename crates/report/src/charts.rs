@@ -531,9 +531,7 @@ impl Chart for AccuracyVsCost<'_> {
                     chart
                         .draw_series(dashes)?
                         .label(format!("{model}: exact answer's time (native SOCP)"))
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 8, y)], style)
-                        });
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], style));
                 }
                 legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
             }
@@ -542,7 +540,7 @@ impl Chart for AccuracyVsCost<'_> {
     }
 }
 
-/// Issue 8's certificate against the truth: for every `(J, K)` cell, the certified gap
+/// The certificate against the truth: for every `(J, K)` cell, the certified gap
 /// `s / s_lower - 1` (no SOCP) against the true excess `s / s_exact - 1`, median and max. The
 /// law `s_lower <= s_exact` puts every point on or above the diagonal.
 #[derive(Debug, Clone)]

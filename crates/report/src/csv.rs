@@ -1,4 +1,4 @@
-//! The CSV files of reports/, with fixed columns (issue 6): other tools read them by name, so
+//! The CSV files of reports/, with fixed columns: other tools read them by name, so
 //! columns are only ever added, never renamed or reordered.
 //!
 //! Fields are numbers or plain words (no commas, quotes or newlines), so no quoting is needed.
@@ -9,7 +9,7 @@
 use sfc_study::Study;
 use std::fmt::Write as _;
 
-/// `reports/sweep.csv`'s columns: issue 6's first, then the added ones.
+/// `reports/sweep.csv`'s columns: the first release's first, then the added ones.
 pub const SWEEP_COLUMNS: &[&str] = &[
     "scenario",
     "model",

@@ -1,4 +1,4 @@
-//! The report's files: the fixed columns come first and in issue 6's order, and every chart is
+//! The report's files: the fixed columns come first and in their first release's order, and every chart is
 //! written as an SVG document and a PNG image.
 
 use sfc_report::csv;

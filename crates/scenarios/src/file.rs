@@ -1,4 +1,4 @@
-//! The scenario file (DESIGN.md, contract): JSON, object frame, mm / N / N mm.
+//! The scenario file (a contract): JSON, object frame, mm / N / N mm.
 
 use serde::{Deserialize, Serialize};
 use sfc_core::{Contact, CoreError, Model, Vec3, Wrench};

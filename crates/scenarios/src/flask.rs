@@ -17,7 +17,7 @@ pub const PHI: f64 = PI / 12.0;
 pub const A: f64 = 0.12;
 /// Gravity `g = [0, 0, 9.8]` (m/s^2), as it enters `M R^T (p_ddot + g)`.
 pub const G: f64 = 9.8;
-/// The inertia tensor's diagonal (kg m^2): the paper gives none; DIGEST.md fixes this one
+/// The inertia tensor's diagonal (kg m^2): the paper gives none; docs/equations.md fixes this one
 /// (about a solid cone of base radius 50 mm, height 140 mm).
 pub const INERTIA: [f64; 3] = [1.1e-4, 1.1e-4, 7.5e-5];
 /// One period: `t` from 0 to 3 s.

@@ -1,6 +1,6 @@
 //! `sfc-scenarios`: the shared scenarios of the workspace.
 //!
-//! - [`Scenario`]: the scenario file of DESIGN.md (a contract), loaded with every error naming its
+//! - [`Scenario`]: the scenario file (a contract), loaded with every error naming its
 //!   field and index;
 //! - [`flask`]: the paper's whirling flask (section 4), Newton-Euler differentiated exactly;
 //! - [`generate`]: seeded random grasps on a sphere, cylinder or box, random wrenches, symmetric rings;

@@ -6,7 +6,7 @@ use sfc_core::{Grasp, Linearization, Model};
 use sfc_scenarios::flask;
 use std::f64::consts::PI;
 
-/// The matrices DIGEST.md prints (two decimals).
+/// The matrices docs/equations.md prints (two decimals).
 const PRINTED: [[[f64; 4]; 6]; 3] = [
     [
         [-1.0, 0.0, 0.0, 0.0],

@@ -1,4 +1,4 @@
-//! Issue 8: which `(J, K)` for the user's own grasp, with a guarantee. The polar method on the
+//! Which `(J, K)` for the user's own grasp, with a guarantee. The polar method on the
 //! inscribed cones gives `s >= s_exact`, on the circumscribed ones `s_lower <= s_exact`
 //! ([`sfc_polar::Bracket`]); their certified gap `s / s_lower - 1` bounds the true excess without
 //! the SOCP. [`recommend`] takes the cells of the grid in order of cost (primitive wrenches of

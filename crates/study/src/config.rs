@@ -1,4 +1,4 @@
-//! The study's size: the full grid of issue 6, or a quick one for CI.
+//! The study's size: the full grid, or a quick one for CI.
 
 use crate::timing::Budget;
 use std::time::Duration;
@@ -34,7 +34,7 @@ pub struct Config {
 }
 
 impl Config {
-    /// Issue 6's grid: `J` from 3 to 64, `K` from 1 to 8; the flask at 301 points; random grasps
+    /// The full grid: `J` from 3 to 64, `K` from 1 to 8; the flask at 301 points; random grasps
     /// with `m = 3..=20` on three shapes; scaling to `ml` of about 10^5.
     pub fn full() -> Self {
         Config {

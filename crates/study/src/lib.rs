@@ -7,7 +7,7 @@
 //! - [`scaling`]: time per solve against `ml` for every method, with log-log slopes.
 //! - [`flask`]: the paper's Fig. 3 data.
 //! - [`recommend`]: the cheapest cell per tolerance, and the Pareto front.
-//! - [`certify`]: issue 8's certified gap (inscribed and circumscribed cones, no SOCP) and the
+//! - [`certify`]: the certified gap (inscribed and circumscribed cones, no SOCP) and the
 //!   cheapest `(J, K)` for a user's own grasp and wrenches.
 //!
 //! Timing is in-process ([`timing`]): the clock is read around solves, never around set-up, so a

@@ -239,7 +239,7 @@ pub struct SweepRow {
     pub solves: usize,
     /// Answers that were errors other than infeasibility, or failed [`verify`] at [`VERIFY_TOL`].
     pub failures: usize,
-    /// The certified gap `s / s_lower - 1` (issue 8: the polar method on the circumscribed cones
+    /// The certified gap `s / s_lower - 1` (the polar method on the circumscribed cones
     /// gives `s_lower`, no SOCP needed), over the wrenches of the accuracy pass that the
     /// circumscribed cones balance: median (polar rows only).
     pub gap_median: Option<f64>,

@@ -1,4 +1,4 @@
-//! Issue 8's certificate against the exact SOCP (an independent solver, interior point on the
+//! The certified gap against the exact SOCP (an independent solver, interior point on the
 //! true cones): `s_lower <= s_socp <= s` for every wrench and every `(J, K)` tried, on the flask
 //! and the random families of every model; the gap shrinks as the cones refine; and `sfc
 //! recommend`'s search returns a cell whose true excess is within the tolerance with no cheaper

@@ -1,4 +1,4 @@
-//! The robustness laws of issue 7, across methods, on hard cases (`sfc_scenarios::hard`: every
+//! The robustness laws, across methods, on hard cases (`sfc_scenarios::hard`: every
 //! model mixed, `mu` 1e-3..10, `mu_s` 1e-3..1e3 mm, positions 1e-3..1e4 mm, wrenches 1e-9..1e6,
 //! coplanar, coincident, duplicated contacts and exact rings). Proptest with a fixed seed:
 //!
@@ -198,7 +198,7 @@ fn fuzz_crash_00c9e407_huge_mu_balances_or_refuses() {
     }
 }
 
-/// The soak's seeds of session 3 (`cargo xtask soak --backend highs`), each a fixed bug:
+/// Seeds of the soak against HiGHS (`cargo xtask soak --backend highs`), each a fixed bug:
 /// 3132 (a coincident grasp's spin moments read as rank deficiency: the row space by an SVD),
 /// 37010 (a rank-5 grasp: polar now projects onto the row space like the general solvers),
 /// 1835 (HiGHS missed a 1e-10 on a column 1e5 times longer: columns normalized), 2769 (Step 4 on
@@ -246,7 +246,7 @@ fn soak_seed_171557_polar_is_certified_by_its_dual() {
 /// Polar on every soak seed in sequence (warm starts as in the soak): every answer verifies, and
 /// clarabel (an interior point method, independent of both simplex codes) agrees or fails.
 #[test]
-fn soak_seeds_of_session_3_polar_verifies_and_agrees_with_clarabel() {
+fn soak_seeds_against_highs_polar_verifies_and_agrees_with_clarabel() {
     for seed in SOAK_SEEDS {
         let case = hard::case(seed).expect("valid");
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
@@ -272,7 +272,7 @@ fn soak_seeds_of_session_3_polar_verifies_and_agrees_with_clarabel() {
 /// The same seeds through the soak itself against HiGHS: no disagreement.
 #[cfg(feature = "highs")]
 #[test]
-fn soak_seeds_of_session_3_agree_with_highs() {
+fn soak_seeds_agree_with_highs() {
     for seed in SOAK_SEEDS {
         let r = sfc_study::soak::run(seed, 1, "highs", &sfc_study::Silent);
         assert!(r.disagreements.is_empty(), "{:?}", r.disagreements);

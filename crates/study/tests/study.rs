@@ -66,7 +66,7 @@ fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
             assert!(min >= -1e-7, "{r:?}");
             assert!(r.excess_max >= r.excess_p95 && r.excess_p95 >= r.excess_median);
             assert!(r.time_median_ns.is_some_and(|t| t > 0.0), "{r:?}");
-            // Issue 8: the certificate holds the exact optimum and bounds the true excess.
+            // The certificate holds the exact optimum and bounds the true excess.
             assert_eq!(r.bracket_violations, 0, "{r:?}");
             if r.method == "polar" {
                 let (g, e) = (r.gap_max.expect("gap"), r.excess_max.expect("excess"));
@@ -123,7 +123,7 @@ fn flask_figure_matches_the_digest_check_value() {
             .map(|r| r.s)
             .expect("t = 0 solved")
     };
-    // DIGEST.md: about 15.693 N at t = 0, soft-linear, J = 10, K = 1.
+    // docs/equations.md: about 15.693 N at t = 0, soft-linear, J = 10, K = 1.
     assert!((at0("polar") - 15.693).abs() < 5e-4, "{}", at0("polar"));
     let exact = at0("socp");
     assert!(

@@ -261,7 +261,8 @@ impl<const N: usize> Block<N> {
         let mut k = 0;
         for i in 0..6 {
             for j in 0..=i {
-                h[k + j] += sp[i] * qp[j] + sm[i] * qm[j] + (ib2 * self.tail_gram[k + j] - st[i] * t[j]);
+                h[k + j] +=
+                    sp[i] * qp[j] + sm[i] * qm[j] + (ib2 * self.tail_gram[k + j] - st[i] * t[j]);
             }
             k += i + 1;
         }
