@@ -6,22 +6,21 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sfc_benches::{SCALING, bench_checked, flask_case, scaling_case};
 use sfc_core::{Distributor, Model, Tolerance};
 
-/// The exact methods by name (`socp` is the native backend, as the study names it).
+/// The exact methods by name: the native backend cold (`socp`, as the study names it) and with
+/// its default warm start along the trajectory (`socp-warm`), and clarabel.
 fn methods(contacts: &[sfc_core::Contact]) -> Vec<(&'static str, Box<dyn Distributor>)> {
-    sfc_socp::BACKENDS
-        .iter()
-        .map(|b| {
-            let name = if *b == "native" {
-                "socp"
-            } else {
-                "socp-clarabel"
-            };
-            let m = sfc_socp::backend(b, contacts.to_vec())
-                .expect("a backend")
-                .expect("builds");
-            (name, m)
-        })
-        .collect()
+    let c = contacts.to_vec();
+    vec![
+        (
+            "socp",
+            Box::new(sfc_socp::Native::new(c.clone()).warm_start(false)),
+        ),
+        ("socp-warm", Box::new(sfc_socp::Native::new(c.clone()))),
+        (
+            "socp-clarabel",
+            Box::new(sfc_socp::Clarabel::new(c).expect("builds")),
+        ),
+    ]
 }
 
 fn flask(c: &mut Criterion) {

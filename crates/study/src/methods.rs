@@ -73,6 +73,11 @@ impl Method {
                     });
                 }
             },
+            // Cold, as the `polar` rows it is compared with (the warm start is measured in the
+            // benches).
+            Method::Socp("native") => {
+                Box::new(sfc_socp::Native::new(contacts.to_vec()).warm_start(false))
+            }
             Method::Socp(b) => match sfc_socp::backend(b, contacts.to_vec()) {
                 Some(r) => r?,
                 None => {

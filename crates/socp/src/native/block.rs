@@ -215,6 +215,22 @@ impl<const N: usize> Block<N> {
         self.z[0].abs() + tail(&self.z)
     }
 
+    /// A warm start from the last solve's point, pulled back into the interior: `y = theta y_last`
+    /// (so `s = e - A y` is `1 - theta` inside every block at least), `z = theta z_last +
+    /// (1 - theta) zeta e`. Returns `z_0`.
+    pub(crate) fn warm(&mut self, y: &V6, theta: f64, zeta: f64) -> f64 {
+        let ay = times(&self.a, y);
+        for k in 0..N {
+            self.s[k] = -ay[k];
+            self.z[k] *= theta;
+        }
+        self.s[0] += 1.0;
+        self.z[0] += (1.0 - theta) * zeta;
+        self.dz = [0.0; N];
+        self.ds = [0.0; N];
+        self.z[0]
+    }
+
     /// The start's second half: `z = zeta e`.
     pub(crate) fn centre(&mut self, zeta: f64) {
         self.z = unit();

@@ -169,10 +169,26 @@ pub(crate) fn iterate(
     c: &V6,
     metric: &Metric,
     goal: &Goal,
+    warm: Option<f64>,
 ) -> (Result<End, DistributeError>, u32) {
     let nu = blocks.degree();
     let rank = metric.rank;
-    start(blocks, c);
+    match warm {
+        Some(theta) => {
+            let mut zeta = 0.0;
+            each_block!(blocks, b => zeta += b.z()[0]);
+            let zeta = zeta / nu;
+            let y = st.x.map(|v| v * theta);
+            st.x = y;
+            each_block!(blocks, b => {
+                b.warm(&y, theta, zeta);
+            });
+        }
+        None => {
+            *st = State::start();
+            start(blocks, c);
+        }
+    }
     let (mut alpha, mut dx) = (0.0, [0.0; 6]);
     for it in 0..MAX_ITER {
         // The last step, then residuals, scaling, the Newton matrix and right-hand sides. A step

@@ -83,6 +83,12 @@ use sfc_core::{
 /// A 6-vector: a scaled wrench or a point of `u`-space.
 pub(crate) type V6 = [f64; 6];
 
+/// How far back into the interior a warm start pulls the last optimum.
+const WARM_THETA: f64 = 0.9;
+
+/// Every this many solves, the start that has been the slower is tried again.
+pub const EXPLORE: u32 = 16;
+
 /// The relative duality gap at which a solve stops: `s - c^T u <= GAP_TOL * s`.
 pub const GAP_TOL: f64 = 1e-9;
 
@@ -292,6 +298,15 @@ pub struct Native {
     state: State,
     /// The last optimal solve's certified bounds on the exact least `s`.
     bounds: Option<(f64, f64)>,
+    /// Whether a solve may start from the last optimum (see [`Native::warm_start`]).
+    warm: bool,
+    /// Whether the blocks hold an optimum to start from.
+    warm_ready: bool,
+    /// Running means of the iterations of cold and of warm solves (`None` until measured), and
+    /// the solves since the slower way was last tried.
+    cold_mean: Option<f64>,
+    warm_mean: Option<f64>,
+    since_other: u32,
     /// The last infeasible wrench's certificate, in the original units.
     certificate: Option<Wrench>,
 }
@@ -366,8 +381,24 @@ impl Native {
             scale,
             state: State::start(),
             bounds: None,
+            warm: true,
+            warm_ready: false,
+            cold_mean: None,
+            warm_mean: None,
+            since_other: 0,
             certificate: None,
         }
+    }
+
+    /// Allows the warm start (the default) or forbids it. A warm solve starts from the last
+    /// optimum pulled back into the interior (`y = 0.9 y_last`, `z` a tenth of the way to the
+    /// cones' centre). Along a trajectory that is near the next optimum (the flask: 5 iterations
+    /// instead of 9); for unrelated wrenches it is worse than the cold start (random grasps: 15
+    /// instead of 10). So the method keeps the mean iterations of both ways and starts warm only
+    /// while warm solves are the cheaper, trying the other way every [`EXPLORE`]-th solve.
+    pub fn warm_start(mut self, warm: bool) -> Self {
+        self.warm = warm;
+        self
     }
 
     /// The contacts.
@@ -387,6 +418,26 @@ impl Native {
     /// `1/N` and `1/(N mm)`) in the exact polar set with `-w_ext^T u >= MAX_AMPLIFICATION |D w_ext|`.
     pub fn certificate(&self) -> Option<Wrench> {
         self.certificate
+    }
+
+    /// Whether this solve starts warm: when allowed and possible, while warm solves have been
+    /// the cheaper; the other way every [`EXPLORE`]-th solve, so that a change of regime (a
+    /// trajectory after unrelated wrenches, or back) is seen.
+    fn choose_warm(&mut self) -> bool {
+        if !(self.warm && self.warm_ready) {
+            return false;
+        }
+        let better = match (self.warm_mean, self.cold_mean) {
+            (Some(w), Some(c)) => w <= c,
+            (None, _) => true,
+            (Some(_), None) => false,
+        };
+        self.since_other += 1;
+        if self.since_other >= EXPLORE {
+            self.since_other = 0;
+            return !better;
+        }
+        better
     }
 
     /// A point `y` of the iteration in the wrench's dual units: `D x`, `x` the point of the
@@ -504,9 +555,26 @@ impl Distributor for Native {
             limit: MAX_AMPLIFICATION * size / scale,
             wrench: size / scale,
         };
-        self.state = State::start();
-        let (end, iterations) =
-            ipm::iterate(&mut self.blocks, &mut self.state, &c, &self.metric, &goal);
+        let warm = self.choose_warm().then_some(WARM_THETA);
+        self.warm_ready = false;
+        let (end, iterations) = ipm::iterate(
+            &mut self.blocks,
+            &mut self.state,
+            &c,
+            &self.metric,
+            &goal,
+            warm,
+        );
+        self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
+        if self.warm_ready {
+            let mean = if warm.is_some() {
+                &mut self.warm_mean
+            } else {
+                &mut self.cold_mean
+            };
+            let it = f64::from(iterations);
+            *mean = Some(mean.map_or(it, |m| 0.8 * m + 0.2 * it));
+        }
         match end? {
             End::Optimal { lower } => {
                 let forces: Vec<ContactForce> = self
