@@ -70,5 +70,36 @@ fn scaling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, flask, scaling);
+/// The native solver's cost in the number of contacts, m = 10 .. 1000 soft-elliptic fingers on
+/// a sphere (16 random wrenches each, cold): the exact problem has no `l`, so this is its whole
+/// scaling; the slope of log time against log m is what the O(m) claim predicts to be 1.
+fn contacts(c: &mut Criterion) {
+    use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
+    let mut group = c.benchmark_group("exact-m");
+    group.sample_size(10);
+    for m in [10usize, 30, 100, 300, 1000] {
+        let spec = GraspSpec::new(Shape::Sphere { radius: 40.0 }, m, ModelKind::SoftElliptic);
+        let mut rng = generate::rng(7);
+        let contacts = spec.sample(&mut rng).expect("a grasp");
+        let wrenches = generate::wrenches(&mut rng, 16, 2.0, 80.0);
+        let g = sfc_core::Grasp::new(
+            contacts.clone(),
+            sfc_core::Linearization::new(3, 1).expect("valid"),
+        )
+        .expect("valid");
+        let mut native = sfc_socp::Native::new(contacts).warm_start(false);
+        let id = BenchmarkId::new("socp", m);
+        bench_checked(
+            &mut group,
+            id,
+            &mut native,
+            &g,
+            &wrenches,
+            Tolerance::uniform(1e-7),
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, flask, scaling, contacts);
 criterion_main!(benches);
