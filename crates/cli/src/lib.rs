@@ -323,18 +323,12 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
         let start = Instant::now();
         let result = method.distribute(w);
         times_ns.push(start.elapsed().as_nanos() as f64);
-        let mut point = match result {
+        // The answer, judged: forces and s, or None where the wrench cannot be balanced.
+        let answer = match result {
             Ok(d) if d.s.is_finite() && d.forces.iter().flatten().all(|x| x.is_finite()) => {
                 optimal += 1;
                 s_sum += d.s;
-                json!({
-                    "status": "optimal",
-                    "s": d.s,
-                    "forces": d.forces,
-                    "pivots": d.counters.pivots,
-                    "iterations": d.counters.iterations,
-                    "step4_corrections": d.counters.step4_corrections,
-                })
+                Some(d)
             }
             Ok(_) => {
                 return Err(Failure::Internal(format!(
@@ -344,37 +338,62 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
             }
             Err(DistributeError::Infeasible) => {
                 infeasible += 1;
-                json!({ "status": "infeasible", "s": null, "forces": [] })
+                None
             }
             Err(e) => return Err(Failure::Internal(format!("wrenches[{i}]: {e}"))),
         };
-        if let (Some(times), Some(obj)) = (&s.times, point.as_object_mut()) {
-            obj.insert("t".to_string(), json!(times[i]));
-        }
-        if let (Some(outer), Some(obj)) = (outer.as_mut(), point.as_object_mut()) {
-            let s_lower = match outer.distribute(w) {
-                Ok(d) => Some(d.s),
-                Err(DistributeError::Infeasible) => None,
-                Err(e) => return Err(Failure::Internal(format!("wrenches[{i}]: outer: {e}"))),
-            };
-            let upper = obj.get("s").and_then(Value::as_f64);
-            // s_lower <= s always (round-off could put them a hair apart the wrong way).
-            let s_lower = match (s_lower, upper) {
-                (Some(lo), Some(s)) => Some(lo.min(s)),
-                (lo, _) => lo,
-            };
-            let gap = match (upper, s_lower) {
-                (Some(s), Some(lo)) => Some(sfc_polar::gap(s, lo)),
-                // Infinite (the inscribed cones cannot balance what the outer ones can), or
-                // certified infeasible: no number.
-                _ => None,
-            };
-            if let Some(g) = gap {
-                gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
+        let upper = answer.as_ref().map(|d| d.s);
+        // The bracket: s_lower from the circumscribed cones, and the certified gap.
+        let bracket = match outer.as_mut() {
+            None => None,
+            Some(outer) => {
+                let s_lower = match outer.distribute(w) {
+                    Ok(d) => Some(d.s),
+                    Err(DistributeError::Infeasible) => None,
+                    Err(e) => {
+                        return Err(Failure::Internal(format!("wrenches[{i}]: outer: {e}")));
+                    }
+                };
+                // s_lower <= s always (round-off could put them a hair apart the wrong way).
+                let s_lower = match (s_lower, upper) {
+                    (Some(lo), Some(s)) => Some(lo.min(s)),
+                    (lo, _) => lo,
+                };
+                let gap = match (upper, s_lower) {
+                    (Some(s), Some(lo)) => Some(sfc_polar::gap(s, lo)),
+                    // Infinite (the inscribed cones cannot balance what the outer ones can), or
+                    // certified infeasible: no number.
+                    _ => None,
+                };
+                if let Some(g) = gap {
+                    gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
+                }
+                Some((s_lower, gap.filter(|v| v.is_finite())))
             }
-            let finite = |x: Option<f64>| x.filter(|v| v.is_finite());
-            obj.insert("s_lower".to_string(), json!(s_lower));
-            obj.insert("gap".to_string(), json!(finite(gap)));
+        };
+        // The summary keeps nothing per point.
+        if a.summary {
+            continue;
+        }
+        let mut point = match answer {
+            Some(d) => json!({
+                "status": "optimal",
+                "s": d.s,
+                "forces": d.forces,
+                "pivots": d.counters.pivots,
+                "iterations": d.counters.iterations,
+                "step4_corrections": d.counters.step4_corrections,
+            }),
+            None => json!({ "status": "infeasible", "s": null, "forces": [] }),
+        };
+        if let Some(obj) = point.as_object_mut() {
+            if let Some(times) = &s.times {
+                obj.insert("t".to_string(), json!(times[i]));
+            }
+            if let Some((s_lower, gap)) = bracket {
+                obj.insert("s_lower".to_string(), json!(s_lower));
+                obj.insert("gap".to_string(), json!(gap));
+            }
         }
         points.push(point);
     }
