@@ -63,12 +63,12 @@ pub struct SoakReport {
 }
 
 fn judge(
-    g: &Grasp,
+    contacts: &[sfc_core::Contact],
     w: &sfc_core::Wrench,
     r: &Result<Distribution, DistributeError>,
 ) -> Result<Option<f64>, String> {
     match r {
-        Ok(d) => verify(g.contacts(), w, d, Tolerance::uniform(SOAK_TOL))
+        Ok(d) => verify(contacts, w, d, Tolerance::uniform(SOAK_TOL))
             .map(|_| Some(d.s))
             .map_err(|e| format!("answer fails verify: {e}")),
         Err(DistributeError::Infeasible) => Ok(None),
@@ -139,13 +139,6 @@ fn one_exact(seed: u64) -> Part {
         part.n += 1;
         let n = native.distribute(w);
         let c = clarabel.distribute(w);
-        let judged = |d: &Result<Distribution, DistributeError>| match d {
-            Ok(d) => verify(&case.contacts, w, d, Tolerance::uniform(SOAK_TOL))
-                .map(|_| Some(d.s))
-                .map_err(|e| format!("answer fails verify: {e}")),
-            Err(DistributeError::Infeasible) => Ok(None),
-            Err(e) => Err(format!("error: {e}")),
-        };
         let mut push = |detail: String| {
             part.out.push(Disagreement {
                 seed,
@@ -154,7 +147,7 @@ fn one_exact(seed: u64) -> Part {
                 detail,
             })
         };
-        match (judged(&n), judged(&c)) {
+        match (judge(&case.contacts, w, &n), judge(&case.contacts, w, &c)) {
             (Ok(Some(a)), Ok(Some(b))) => {
                 if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
                     part.opt += 1;
@@ -248,9 +241,9 @@ fn one(seed: u64, backend: &str) -> Part {
     };
     for (i, w) in case.wrenches.iter().enumerate() {
         n += 1;
-        let p = judge(&g, w, &polar.distribute(w));
+        let p = judge(g.contacts(), w, &polar.distribute(w));
         let kappa = polar.condition();
-        let l = judge(&g, w, &lp.distribute(w));
+        let l = judge(g.contacts(), w, &lp.distribute(w));
         match (p, l) {
             (Ok(Some(a)), Ok(Some(b))) => {
                 let scale = a.abs().max(b.abs());

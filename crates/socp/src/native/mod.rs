@@ -453,25 +453,16 @@ impl Native {
         Wrench::from_fn(|i, _| x[i] * self.scale[i])
     }
 
-    /// Whether `u` (dual units) lies in the exact polar set: every contact's load at most 1.
-    fn in_polar_set(&self, u: &Wrench) -> bool {
-        let u: V6 = std::array::from_fn(|i| u[i]);
-        self.contacts
-            .iter()
-            .all(|c| c.model().polar_load(&c.dual(&u)) <= 1.0)
-    }
-
-    /// The forces `z / tau` of each contact, in its `{n, o, t}` frame, for the normalized problem.
+    /// The forces `z` of each contact, in its `{n, o, t}` frame, for the normalized problem.
     fn forces(&self) -> Vec<ContactForce> {
-        let t = 1.0;
         let b = &self.blocks;
         self.layout
             .iter()
             .map(|l| match *l {
-                Layout::Frictionless { lin } => [b.b1[lin].z()[0] * t, 0.0, 0.0, 0.0],
+                Layout::Frictionless { lin } => [b.b1[lin].z()[0], 0.0, 0.0, 0.0],
                 Layout::Point { soc, mu } => {
                     let z = b.b3[soc].z();
-                    [z[0] * t, mu * z[1] * t, mu * z[2] * t, 0.0]
+                    [z[0], mu * z[1], mu * z[2], 0.0]
                 }
                 Layout::SoftLinear {
                     soc,
@@ -481,16 +472,11 @@ impl Native {
                 } => {
                     let z = b.b3[soc].z();
                     let y = b.b2[spin].z();
-                    [
-                        (z[0] + y[0]) * t,
-                        mu * z[1] * t,
-                        mu * z[2] * t,
-                        mu_s * y[1] * t,
-                    ]
+                    [(z[0] + y[0]), mu * z[1], mu * z[2], mu_s * y[1]]
                 }
                 Layout::SoftElliptic { soc, mu, mu_s } => {
                     let z = b.b4[soc].z();
-                    [z[0] * t, mu * z[1] * t, mu * z[2] * t, mu_s * z[3] * t]
+                    [z[0], mu * z[1], mu * z[2], mu_s * z[3]]
                 }
             })
             .collect()
@@ -533,7 +519,7 @@ impl Distributor for Native {
         let out = dot6(&outside, &outside).sqrt();
         if out > 0.0 {
             let u = self.unscaled(&outside.map(|v| v * MAX_AMPLIFICATION * size / (out * out)));
-            if self.in_polar_set(&u) {
+            if sfc_core::certifies_infeasible(&self.contacts, w_ext, &u).is_ok() {
                 self.certificate = Some(u);
                 return Err(DistributeError::Infeasible);
             }
@@ -555,9 +541,9 @@ impl Distributor for Native {
             limit: MAX_AMPLIFICATION * size / scale,
             wrench: size / scale,
         };
-        let warm = self.choose_warm().then_some(WARM_THETA);
+        let mut warm = self.choose_warm().then_some(WARM_THETA);
         self.warm_ready = false;
-        let (end, iterations) = ipm::iterate(
+        let (mut end, mut iterations) = ipm::iterate(
             &mut self.blocks,
             &mut self.state,
             &c,
@@ -565,6 +551,19 @@ impl Distributor for Native {
             &goal,
             warm,
         );
+        // A warm start that ends without a certificate is retried cold (a start near the
+        // boundary of a degenerate grasp's cones can leave no room to converge).
+        if warm.is_some() && end.is_err() {
+            warm = None;
+            (end, iterations) = ipm::iterate(
+                &mut self.blocks,
+                &mut self.state,
+                &c,
+                &self.metric,
+                &goal,
+                None,
+            );
+        }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
         if self.warm_ready {
             let mean = if warm.is_some() {
