@@ -4,6 +4,25 @@
 //! (eq. 9-10), the contact grasp matrix (eq. 3), the primitive wrenches `w_ij = G_i s_ij` (eq. 14)
 //! and `W` (eq. 15), the [`Distributor`] trait every method implements, and [`verify`], the one
 //! judge of an answer. This crate does no I/O and knows no solver.
+//!
+//! ```
+//! use sfc_core::{Contact, Grasp, Linearization, Model, Vec3};
+//!
+//! // A soft finger (eq. 5) pressing along -x at (16, 0, 105) mm, the paper's first flask finger.
+//! let finger = Contact::new(
+//!     Vec3::new(16.0, 0.0, 105.0),
+//!     Vec3::new(-1.0, 0.0, 0.0),
+//!     Some(Vec3::z()),
+//!     Model::soft_linear(0.2, 0.4)?,
+//! )?;
+//! // J = 10, K = 1: 12 edges (eq. 10), each a primitive wrench (eq. 14).
+//! let grasp = Grasp::new(vec![finger], Linearization::new(10, 1)?)?;
+//! assert_eq!(grasp.len(), 12);
+//! // Every edge lies on the exact cone's boundary: the polytope is inscribed.
+//! let model = grasp.contacts()[0].model();
+//! assert!(grasp.edges(0).iter().all(|e| model.cone_margin(e).abs() < 1e-12));
+//! # Ok::<(), sfc_core::CoreError>(())
+//! ```
 
 mod certificate;
 mod contact;

@@ -14,6 +14,17 @@
 //! Each backend's status is mapped to [`DistributeError`] here, at the crate edge; forces follow
 //! from `lambda` by eq. (11).
 //!
+//! ```
+//! use sfc_core::{Distributor, Grasp, Linearization, Model};
+//!
+//! // The paper's flask at t = 0 on microlp: the same least s as the polar method, 15.693 N.
+//! let flask = sfc_scenarios::flask::scenario(1, Model::soft_linear(0.2, 0.4)?)?;
+//! let grasp = Grasp::new(flask.contacts, Linearization::new(10, 1)?)?;
+//! let d = sfc_l1lp::MicroLp::new(grasp).distribute(&flask.wrenches[0])?;
+//! assert!((d.s - 15.693).abs() < 1e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! [`Distributor`]: sfc_core::Distributor
 //! [`DistributeError`]: sfc_core::DistributeError
 

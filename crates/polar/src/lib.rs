@@ -13,6 +13,18 @@
 //! [`force_closure`] tests principle (ii) with the same LP. [`Bracket`] runs the method on the
 //! inscribed and the circumscribed cones ([`sfc_core::Bound`]): `s_lower <= s_exact <= s` per
 //! wrench, without the SOCP.
+//!
+//! ```
+//! use sfc_core::{Distributor, Grasp, Linearization, Model};
+//! use sfc_polar::Polar;
+//!
+//! // The paper's example at t = 0: the least s is about 15.693 N (docs/equations.md).
+//! let flask = sfc_scenarios::flask::scenario(1, Model::soft_linear(0.2, 0.4)?)?;
+//! let grasp = Grasp::new(flask.contacts, Linearization::new(10, 1)?)?;
+//! let d = Polar::new(grasp).distribute(&flask.wrenches[0])?;
+//! assert!((d.s - 15.693).abs() < 1e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod bracket;
 mod closure;

@@ -29,7 +29,7 @@
 //!   per grasp ([`PolarLp::prepare_starts`]) and start at the one with the best objective, a few
 //!   pivots from the optimum (without them, [`PolarLp::reset`] then phase 1 from `u = 0`);
 //! - large grasps run the primal simplex on the 1-norm LP from an artificial basis
-//!   ([`PolarLp::primal_cold`], private), which prices one cache-sized segment of `W` per pivot
+//!   (`PolarLp::primal_cold`, private), which prices one cache-sized segment of `W` per pivot
 //!   instead of a ratio test over all of it, and hand its optimal basis to the walk above.
 //!
 //! **Warm start**: `Q*` depends on the grasp only, so the last point `u` and its set `A` stay
@@ -214,7 +214,7 @@ fn ratio_pass(
     tmax
 }
 
-/// From this many columns on, cold solves start with [`PolarLp::primal_cold`]; below it a walk
+/// From this many columns on, cold solves start with `PolarLp::primal_cold`; below it a walk
 /// from a saved start vertex (or from `u = 0`) is faster (measured on the bench family: the
 /// phase-1 walk and the primal simplex cross between 1 000 and 4 000 columns).
 pub const PRIMAL_COLD_MIN: usize = 2048;

@@ -395,7 +395,7 @@ impl Native {
     /// cones' centre). Along a trajectory that is near the next optimum (the flask: 5 iterations
     /// instead of 9); for unrelated wrenches it is worse than the cold start (random grasps: 15
     /// instead of 10). So the method keeps the mean iterations of both ways and starts warm only
-    /// while warm solves are the cheaper, trying the other way every [`EXPLORE`]-th solve.
+    /// while warm solves are the cheaper, trying the other way every 16th solve.
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self
@@ -421,7 +421,7 @@ impl Native {
     }
 
     /// Whether this solve starts warm: when allowed and possible, while warm solves have been
-    /// the cheaper; the other way every [`EXPLORE`]-th solve, so that a change of regime (a
+    /// the cheaper; the other way every `EXPLORE`-th solve, so that a change of regime (a
     /// trajectory after unrelated wrenches, or back) is seen.
     fn choose_warm(&mut self) -> bool {
         if !(self.warm && self.warm_ready) {
