@@ -140,18 +140,6 @@ fn start(blocks: &mut Blocks, c: &V6) {
     each_block!(blocks, b => b.centre(zeta));
 }
 
-/// The iteration's 6-dimensional variable (the blocks hold `s` and `z`).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct State {
-    pub(crate) x: V6,
-}
-
-impl State {
-    pub(crate) fn start() -> Self {
-        State { x: [0.0; 6] }
-    }
-}
-
 fn norm(v: &V6) -> f64 {
     dot6(v, v).sqrt()
 }
@@ -160,12 +148,12 @@ fn axpy(a: f64, x: &V6, y: &V6) -> V6 {
     std::array::from_fn(|i| a * x[i] + y[i])
 }
 
-/// Iterates from `st` (and the blocks' `s`, `z`) on the normalized problem (`|c| = 1`, rows
+/// Iterates from `y` (and the blocks' `s`, `z`) on the normalized problem (`|c| = 1`, rows
 /// scaled and rotated, coordinates from `rank` on held at zero) until a certificate holds.
 /// Returns how it ended and the iterations used.
 pub(crate) fn iterate(
     blocks: &mut Blocks,
-    st: &mut State,
+    y: &mut V6,
     c: &V6,
     metric: &Metric,
     goal: &Goal,
@@ -178,14 +166,14 @@ pub(crate) fn iterate(
             let mut zeta = 0.0;
             each_block!(blocks, b => zeta += b.z()[0]);
             let zeta = zeta / nu;
-            let y = st.x.map(|v| v * theta);
-            st.x = y;
+            *y = y.map(|v| v * theta);
+            let y = *y;
             each_block!(blocks, b => {
                 b.warm(&y, theta, zeta);
             });
         }
         None => {
-            *st = State::start();
+            *y = [0.0; 6];
             start(blocks, c);
         }
     }
@@ -199,16 +187,16 @@ pub(crate) fn iterate(
         for _ in 0..BACKTRACKS {
             f = First::default();
             for i in 0..6 {
-                st.x[i] += (alpha - taken) * dx[i];
+                y[i] += (alpha - taken) * dx[i];
             }
-            each_block!(blocks, b => b.first(alpha - taken, &st.x, &mut f));
+            each_block!(blocks, b => b.first(alpha - taken, y, &mut f));
             taken = alpha;
             if f.interior {
                 break;
             }
             alpha *= 0.5;
         }
-        let x = st.x;
+        let x = *y;
         let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
         let cx = dot6(c, &x);
         let mu = f.sz / nu;

@@ -74,7 +74,6 @@ mod ipm;
 
 use block::Block;
 use cone::dot6;
-use ipm::State;
 use sfc_core::{
     Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, MAX_AMPLIFICATION,
     Model, Wrench,
@@ -295,7 +294,7 @@ pub struct Native {
     /// The iteration's coordinates (see [`Metric`]).
     metric: Metric,
     /// The last solve's `y`.
-    state: State,
+    y: V6,
     /// The last optimal solve's certified bounds on the exact least `s`.
     bounds: Option<(f64, f64)>,
     /// Whether a solve may start from the last optimum (see [`Native::warm_start`]).
@@ -379,7 +378,7 @@ impl Native {
             layout,
             blocks,
             scale,
-            state: State::start(),
+            y: [0.0; 6],
             bounds: None,
             warm: true,
             warm_ready: false,
@@ -543,26 +542,14 @@ impl Distributor for Native {
         };
         let mut warm = self.choose_warm().then_some(WARM_THETA);
         self.warm_ready = false;
-        let (mut end, mut iterations) = ipm::iterate(
-            &mut self.blocks,
-            &mut self.state,
-            &c,
-            &self.metric,
-            &goal,
-            warm,
-        );
+        let (mut end, mut iterations) =
+            ipm::iterate(&mut self.blocks, &mut self.y, &c, &self.metric, &goal, warm);
         // A warm start that ends without a certificate is retried cold (a start near the
         // boundary of a degenerate grasp's cones can leave no room to converge).
         if warm.is_some() && end.is_err() {
             warm = None;
-            (end, iterations) = ipm::iterate(
-                &mut self.blocks,
-                &mut self.state,
-                &c,
-                &self.metric,
-                &goal,
-                None,
-            );
+            (end, iterations) =
+                ipm::iterate(&mut self.blocks, &mut self.y, &c, &self.metric, &goal, None);
         }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
         if self.warm_ready {
