@@ -138,7 +138,8 @@ fn main() -> ExitCode {
                      clarabel (tolerance 1e-12) in {:.0} s: {} optimal and equal (relative {:e}), of \
                      them {} where clarabel lies outside native's certified interval, {} infeasible \
                      for both, {} where clarabel is wrong or gives no answer and native's answer is \
-                     certified, {} disagreements",
+                     certified, {} disagreements; {} infeasible answers without an accepted \
+                     certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -148,13 +149,15 @@ fn main() -> ExitCode {
                     r.certified,
                     r.infeasible,
                     r.clarabel_wrong,
-                    r.disagreements.len()
+                    r.disagreements.len(),
+                    r.uncertified
                 );
             } else {
                 println!(
                     "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
                  {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
-                 kappa up to {:.1e}), {} infeasible for both, {} disagreements",
+                 kappa up to {:.1e}), {} infeasible for both, {} disagreements; {} infeasible answers \
+                 without an accepted certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -165,7 +168,8 @@ fn main() -> ExitCode {
                     r.conditioned,
                     r.kappa_max,
                     r.infeasible,
-                    r.disagreements.len()
+                    r.disagreements.len(),
+                    r.uncertified
                 );
             }
             for d in r.disagreements.iter().take(50) {

@@ -384,7 +384,14 @@ fn solve(file: &str, stdin: &mut dyn Read, a: SolveArgs) -> Result<Value, Failur
                 "iterations": d.counters.iterations,
                 "step4_corrections": d.counters.step4_corrections,
             }),
-            None => json!({ "status": "infeasible", "s": null, "forces": [] }),
+            // "Cannot be balanced", with the point u of the polar set that proves it (null where
+            // the method found none: README.md, "What infeasible promises").
+            None => json!({
+                "status": "infeasible",
+                "s": null,
+                "forces": [],
+                "certificate": method.certificate().map(|u| u.iter().copied().collect::<Vec<f64>>()),
+            }),
         };
         if let Some(obj) = point.as_object_mut() {
             if let Some(times) = &s.times {

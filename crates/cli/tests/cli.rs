@@ -285,12 +285,30 @@ fn every_method_solves_the_flask_and_agrees_on_the_opposed_fingers() {
         assert!((p - l).abs() <= 1e-7 * p, "{p} vs {l}");
         assert!(e <= p * (1.0 + 1e-8), "exact {e} above linearized {p}");
     }
-    for method in ["l1lp", "socp"] {
+    let scenario: serde_json::Value = serde_json::from_str(OPPOSED).expect("json");
+    let w: Vec<f64> = scenario["wrenches"][1]
+        .as_array()
+        .expect("wrench")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    for method in ["polar", "l1lp", "socp"] {
         let v = json(&sfc(&["solve", "-", "--method", method], Some(OPPOSED)));
         let p = v["points"].as_array().expect("points");
         assert_eq!(p[0]["status"], "optimal", "{method}");
         assert_eq!(p[1]["status"], "infeasible", "{method}");
         assert!(p[1]["s"].is_null());
+        // The certificate: u with -w^T u at least 1e8 times the wrench (size 1 N here).
+        let u: Vec<f64> = p[1]["certificate"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{method}: no certificate"))
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect();
+        assert_eq!(u.len(), 6, "{method}");
+        let objective: f64 = -w.iter().zip(&u).map(|(a, b)| a * b).sum::<f64>();
+        assert!(objective >= 1e8 * (1.0 - 1e-9), "{method}: {objective:e}");
+        assert!(p[0].get("certificate").is_none(), "{method}");
     }
 }
 

@@ -107,6 +107,137 @@ pub fn certifies_infeasible_linearized(
     objective(grasp.contacts(), w_ext, u)
 }
 
+/// `u` scaled so that it may certify: as far out as the limit asks (twice the limit, a margin
+/// for the objective's round-off) but no farther than the polar set allows. `loads` are the
+/// pairs `(load, magnitude)` of every constraint at `u`, the magnitude the size of the terms the
+/// load sums (its round-off is about `EPSILON` times that): a load of round-off size is a ray's
+/// zero, not a bound, and a scaled load stays at most 1 with its round-off. `None` if the
+/// objective is not positive.
+fn scaled_out(
+    u: &Wrench,
+    loads: impl Iterator<Item = (f64, f64)>,
+    objective: f64,
+    limit: f64,
+) -> Option<Wrench> {
+    if !(objective > 0.0 && objective.is_finite()) {
+        return None;
+    }
+    let mut t = 2.0 * limit / objective;
+    for (load, magnitude) in loads {
+        let bound = load + 8.0 * f64::EPSILON * magnitude;
+        if !bound.is_finite() {
+            return None;
+        }
+        if bound > 0.0 {
+            t = t.min(1.0 / bound);
+        }
+    }
+    Some(u * t)
+}
+
+/// A certificate that `w_ext` cannot be balanced in the **linearized** cones of `grasp`, from a
+/// method's evidence, accepted only if [`certifies_infeasible_linearized`] accepts it. Tried in
+/// order: each of `hints` (a method's own point of `u`-space: its optimal vertex of LP (24),
+/// where the optimum exceeds the amplification limit, or its Farkas ray), scaled onto the polar
+/// set (22); then the ray that nonnegative least squares finds, `r = D (c - W lambda)` at the
+/// least distance of `c = -w_ext` from the cone of the primitive wrenches (moment rows scaled by
+/// the characteristic length `D`): optimality of `lambda` gives `w_ij^T r <= 0` for every column
+/// and `-w_ext^T r = |c - W lambda|^2 > 0` (in the scaled rows). `None` if none certifies: the
+/// method must then not say "cannot be balanced".
+pub fn linearized_certificate(grasp: &Grasp, w_ext: &Wrench, hints: &[Wrench]) -> Option<Wrench> {
+    let contacts = grasp.contacts();
+    let limit = MAX_AMPLIFICATION * wrench_size(contacts, w_ext);
+    let accept = |u: &Wrench| {
+        let loads = grasp.columns().iter().map(|col| {
+            (0..6).fold((0.0, 0.0), |(l, m), i| {
+                (l + col[i] * u[i], m + (col[i] * u[i]).abs())
+            })
+        });
+        let u = scaled_out(u, loads, -w_ext.dot(u), limit)?;
+        certifies_infeasible_linearized(grasp, w_ext, &u)
+            .is_ok()
+            .then_some(u)
+    };
+    if let Some(u) = hints.iter().find_map(accept) {
+        return Some(u);
+    }
+    let l = characteristic_length(contacts);
+    let d = |i: usize| if i < 3 { 1.0 } else { 1.0 / l };
+    let cols: Vec<Vec<f64>> = grasp
+        .columns()
+        .iter()
+        .map(|col| (0..6).map(|i| col[i] * d(i)).collect())
+        .collect();
+    let c: Vec<f64> = (0..6).map(|i| -w_ext[i] * d(i)).collect();
+    let sol = crate::nnls(&cols, &c);
+    let r = Wrench::from_fn(|i, _| {
+        let wl: f64 = cols.iter().zip(&sol.x).map(|(col, x)| col[i] * x).sum();
+        (c[i] - wl) * d(i)
+    });
+    accept(&r).or_else(|| {
+        // The ray again, orthogonal to the span of NNLS's support to round-off: the residual of
+        // the unconstrained least squares on those columns (NNLS stops when no column improves
+        // the residual by round-off of |c|, which leaves a short ray's loads well above its own
+        // round-off).
+        let support: Vec<usize> = (0..cols.len()).filter(|&j| sol.x[j] > 0.0).collect();
+        if support.is_empty() {
+            return None;
+        }
+        let a = nalgebra::DMatrix::from_fn(6, support.len(), |i, k| cols[support[k]][i]);
+        let b = nalgebra::DVector::from_column_slice(&c);
+        let x = a.clone().svd(true, true).solve(&b, 1e-14).ok()?;
+        let res = b - a * x;
+        accept(&Wrench::from_fn(|i, _| res[i] * d(i)))
+    })
+}
+
+/// A certificate that `w_ext` cannot be balanced in the **exact** cones of `contacts`, from a
+/// method's evidence (`hints`, as for [`linearized_certificate`]), scaled onto the exact polar
+/// set (each contact's load [`crate::Model::polar_load`] at most 1) and accepted only if
+/// [`certifies_infeasible`] accepts it.
+pub fn exact_certificate(contacts: &[Contact], w_ext: &Wrench, hints: &[Wrench]) -> Option<Wrench> {
+    let limit = MAX_AMPLIFICATION * wrench_size(contacts, w_ext);
+    hints.iter().find_map(|u| {
+        let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+        let (uf, um) = (
+            (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt(),
+            (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]).sqrt(),
+        );
+        let loads = contacts.iter().map(|c| {
+            // Each entry of g = G_i^T u sums terms up to |u_f| + |u_m| |p_i| in size.
+            let size = uf + um * c.position().norm();
+            let magnitude = size + c.model().polar_load(&[size; 4]).abs();
+            (c.model().polar_load(&c.dual(&uv)), magnitude)
+        });
+        let u = scaled_out(u, loads, -w_ext.dot(u), limit)?;
+        certifies_infeasible(contacts, w_ext, &u)
+            .is_ok()
+            .then_some(u)
+    })
+}
+
+/// The dual point of an optimal distribution `lambda` (one entry per primitive wrench of
+/// `grasp`): by complementary slackness the optimum `u` of LP (24) has `w_ij^T u = 1` on every
+/// column that carries force, so `u` is the least-norm solution of those equations (in the rows
+/// scaled by the characteristic length). For a method that gives no duals, as a hint for
+/// [`linearized_certificate`] when the optimum exceeds the amplification limit.
+pub fn support_dual(grasp: &Grasp, lambda: &[f64]) -> Option<Wrench> {
+    let l = characteristic_length(grasp.contacts());
+    let d = |i: usize| if i < 3 { 1.0 } else { 1.0 / l };
+    let lmax = lambda.iter().copied().fold(0.0_f64, f64::max);
+    let support: Vec<usize> = (0..lambda.len().min(grasp.columns().len()))
+        .filter(|&j| lambda[j] > 1e-12 * lmax)
+        .collect();
+    if support.is_empty() {
+        return None;
+    }
+    let cols = grasp.columns();
+    let a = nalgebra::DMatrix::from_fn(support.len(), 6, |k, i| cols[support[k]][i] * d(i));
+    let b = nalgebra::DVector::from_element(support.len(), 1.0);
+    let x = a.svd(true, true).solve(&b, 1e-14).ok()?;
+    Some(Wrench::from_fn(|i, _| x[i] * d(i)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,5 +277,22 @@ mod tests {
             certifies_infeasible(&contacts, &push, &u),
             Err(CertificateError::Outside { .. })
         ));
+    }
+
+    #[test]
+    fn a_certificate_is_found_for_what_cannot_be_balanced_and_only_for_that() {
+        let contacts = opposed();
+        let g =
+            Grasp::new(contacts.clone(), Linearization::new(8, 1).expect("valid")).expect("valid");
+        // A moment about the fingers' axis: from the least-distance ray, no hint needed.
+        let w = Wrench::new(0.0, 0.0, 0.0, -2.0, 0.0, 0.0);
+        let u = linearized_certificate(&g, &w, &[]).expect("a ray");
+        certifies_infeasible_linearized(&g, &w, &u).expect("accepted");
+        assert!(exact_certificate(&contacts, &w, &[u]).is_some());
+        // A push the fingers can resist has none, whatever the hint.
+        let push = Wrench::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        let hint = Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
+        assert!(linearized_certificate(&g, &push, &[hint]).is_none());
+        assert!(exact_certificate(&contacts, &push, &[hint]).is_none());
     }
 }

@@ -66,4 +66,12 @@ pub trait Distributor {
     fn name(&self) -> &str;
     /// Least-`s` contact forces that balance `w_ext`, or why there are none.
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError>;
+    /// The certificate of the last [`DistributeError::Infeasible`]: a point `u` of the polar set
+    /// of the cones the method uses whose objective `-w_ext^T u` reaches
+    /// [`crate::MAX_AMPLIFICATION`] times the wrench's size, which [`crate::certifies_infeasible`]
+    /// (exact cones) or [`crate::certifies_infeasible_linearized`] (the linearized ones) accepts.
+    /// Every method of the project returns one with every `Infeasible` (`None` otherwise).
+    fn certificate(&self) -> Option<Wrench> {
+        None
+    }
 }

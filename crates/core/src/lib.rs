@@ -35,7 +35,8 @@ mod rowspace;
 mod verify;
 
 pub use certificate::{
-    CertificateError, certifies_infeasible, certifies_infeasible_linearized, wrench_size,
+    CertificateError, certifies_infeasible, certifies_infeasible_linearized, exact_certificate,
+    linearized_certificate, support_dual, wrench_size,
 };
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};

@@ -7,9 +7,11 @@ const RANK_TOL: f64 = 1e-10;
 /// A wrench whose component outside the row space exceeds this fraction of its norm cannot be
 /// balanced.
 const RANGE_TOL: f64 = 1e-9;
-/// An answer that needs `s` above this many times what the longest column needs for the wrench
-/// exists only through round-off in nearly dependent columns; solvers report it as infeasible, as
-/// the polar method's scale-relative pivot tolerance does.
+/// An answer that needs `s` above this many times the wrench's size ([`crate::wrench_size`],
+/// `|(f, m / L)|`) exists only through round-off in nearly dependent columns: every method calls
+/// it "cannot be balanced", and proves it by a certificate ([`crate::certifies_infeasible`]: a
+/// point of the polar set whose objective reaches this many times the wrench's size, which by
+/// weak duality bounds every distribution's `s` from below).
 pub const MAX_AMPLIFICATION: f64 = 1e8;
 
 /// The row space of a grasp's equality constraints (the columns of `W`, or of `[G_1 ... G_m]`),
@@ -20,7 +22,6 @@ pub const MAX_AMPLIFICATION: f64 = 1e8;
 pub struct RowSpace {
     scale: [f64; 6],
     basis: Vec<[f64; 6]>,
-    colmax: f64,
 }
 
 /// The right-hand side of one wrench in the reduced rows, normalized.
@@ -46,10 +47,6 @@ impl RowSpace {
             .flat_map(|w| (0..6).map(move |r| w[r] * scale[r]))
             .collect();
         let n = scaled.len() / 6;
-        let colmax = scaled
-            .chunks_exact(6)
-            .map(|v| v.iter().map(|x| x * x).sum::<f64>().sqrt())
-            .fold(0.0_f64, f64::max);
         // The SVD of D W itself, not the eigenvalues of D W W^T D: those are accurate only to
         // 1e-16 of the largest, so a direction with singular value 1e-9 of the largest (a
         // coincident grasp's spin moments, mu_s = 1e-3 mm at 4e3 mm) read as rank deficiency and
@@ -85,11 +82,7 @@ impl RowSpace {
                 .map(|&i| std::array::from_fn(|r| u[(r, i)]))
                 .collect()
         };
-        RowSpace {
-            scale,
-            basis,
-            colmax,
-        }
+        RowSpace { scale, basis }
     }
 
     /// `r`, the rank.
@@ -149,10 +142,35 @@ impl RowSpace {
         Some(out)
     }
 
+    /// A point of the reduced rows' `u`-space in the wrench's dual units: `u = D U_r y`, whose
+    /// loads on any column `w` are `reduce(w) . y` (a solver's multipliers of the reduced
+    /// equality rows, as a point of LP (24)'s `u`-space).
+    pub fn lift(&self, y: &[f64]) -> Wrench {
+        Wrench::from_fn(|i, _| {
+            self.basis.iter().zip(y).map(|(b, v)| b[i] * v).sum::<f64>() * self.scale[i]
+        })
+    }
+
+    /// The ray of a wrench's component outside the row space: `u = D v`, `v` the part of
+    /// `D c` (`c = -w_ext`) orthogonal to the rows, so that every column's load `w^T u` is zero
+    /// (round-off) and `-w_ext^T u = |v|^2`: scaled out, it certifies "cannot be balanced".
+    pub fn outside_ray(&self, w_ext: &Wrench) -> Wrench {
+        let c: [f64; 6] = std::array::from_fn(|r| -w_ext[r] * self.scale[r]);
+        let along: Vec<f64> = self
+            .basis
+            .iter()
+            .map(|b| (0..6).map(|r| b[r] * c[r]).sum())
+            .collect();
+        Wrench::from_fn(|r, _| {
+            let back: f64 = self.basis.iter().zip(&along).map(|(b, v)| b[r] * v).sum();
+            (c[r] - back) * self.scale[r]
+        })
+    }
+
     /// Whether an optimum `s_unit` of the normalized problem is believable (see
     /// [`MAX_AMPLIFICATION`]).
     pub fn believable(&self, s_unit: f64) -> bool {
-        s_unit.is_finite() && s_unit * self.colmax <= MAX_AMPLIFICATION
+        s_unit.is_finite() && s_unit <= MAX_AMPLIFICATION
     }
 }
 

@@ -24,6 +24,11 @@ pub struct Clarabel {
     reduced: Reduced,
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
+    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
+    certificate: Option<Wrench>,
+    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
+    /// its dual point is the certificate's first candidate.
+    past_limit: Option<Vec<f64>>,
 }
 
 impl std::fmt::Debug for Clarabel {
@@ -86,6 +91,8 @@ impl Clarabel {
             None
         };
         Ok(Clarabel {
+            certificate: None,
+            past_limit: None,
             grasp,
             reduced,
             solver,
@@ -100,6 +107,29 @@ impl Distributor for Clarabel {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        self.certificate = None;
+        self.past_limit = None;
+        match self.decide(w_ext) {
+            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
+                &self.grasp,
+                &self.reduced,
+                w_ext,
+                self.past_limit.as_deref(),
+                &mut self.certificate,
+            )),
+            other => other,
+        }
+    }
+
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+}
+
+impl Clarabel {
+    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
+    /// [`Distributor::distribute`].
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
@@ -140,6 +170,7 @@ impl Distributor for Clarabel {
             .reduced
             .believable(lambda.iter().sum::<f64>() / rhs.norm)
         {
+            self.past_limit = Some(lambda);
             return Err(DistributeError::Infeasible);
         }
         let forces = self.grasp.forces_from_lambda(&lambda);

@@ -30,6 +30,11 @@ pub struct Highs {
     y: Vec<Col>,
     /// `|a_j|` in the reduced rows: HiGHS sees unit columns `a_j / |a_j|` with costs `1 / |a_j|`.
     norms: Vec<f64>,
+    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
+    certificate: Option<Wrench>,
+    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
+    /// its dual point is the certificate's first candidate.
+    past_limit: Option<Vec<f64>>,
 }
 
 impl std::fmt::Debug for Highs {
@@ -59,6 +64,8 @@ impl Highs {
             .collect();
         let (model, y) = Self::build(&reduced, &norms)?;
         Ok(Highs {
+            certificate: None,
+            past_limit: None,
             norms,
             grasp,
             reduced,
@@ -202,6 +209,29 @@ impl Distributor for Highs {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        self.certificate = None;
+        self.past_limit = None;
+        match self.decide(w_ext) {
+            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
+                &self.grasp,
+                &self.reduced,
+                w_ext,
+                self.past_limit.as_deref(),
+                &mut self.certificate,
+            )),
+            other => other,
+        }
+    }
+
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+}
+
+impl Highs {
+    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
+    /// [`Distributor::distribute`].
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
@@ -286,6 +316,7 @@ impl Distributor for Highs {
                     .reduced
                     .believable(lambda.iter().sum::<f64>() / rhs.norm)
                 {
+                    self.past_limit = Some(lambda);
                     Err(DistributeError::Infeasible)
                 } else if r > ACCEPT_TOL || best.doubt > DOUBT_TOL {
                     Err(failed(format!(

@@ -23,6 +23,11 @@ pub struct MicroLp {
     /// repeats all its columns, which only makes the simplex degenerate). The others get
     /// `lambda = 0`, which loses nothing: twins are interchangeable.
     unique: Vec<usize>,
+    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
+    certificate: Option<Wrench>,
+    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
+    /// its dual point is the certificate's first candidate.
+    past_limit: Option<Vec<f64>>,
 }
 
 impl MicroLp {
@@ -49,6 +54,8 @@ impl MicroLp {
             })
             .collect();
         MicroLp {
+            certificate: None,
+            past_limit: None,
             grasp,
             reduced,
             sparse_rows,
@@ -131,6 +138,29 @@ impl Distributor for MicroLp {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        self.certificate = None;
+        self.past_limit = None;
+        match self.decide(w_ext) {
+            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
+                &self.grasp,
+                &self.reduced,
+                w_ext,
+                self.past_limit.as_deref(),
+                &mut self.certificate,
+            )),
+            other => other,
+        }
+    }
+
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+}
+
+impl MicroLp {
+    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
+    /// [`Distributor::distribute`].
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
@@ -188,6 +218,7 @@ impl Distributor for MicroLp {
         };
         let s_unit: f64 = lambda.iter().sum();
         if !self.reduced.believable(s_unit) {
+            self.past_limit = Some(lambda);
             return Err(DistributeError::Infeasible);
         }
         let lambda: Vec<f64> = lambda.iter().map(|l| l.max(0.0) * rhs.norm).collect();

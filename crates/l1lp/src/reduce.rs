@@ -1,6 +1,6 @@
 //! Per-grasp preprocessing shared by the backends: the reduced rows of `W`.
 
-use sfc_core::{Grasp, ReducedRhs, RowSpace, Wrench};
+use sfc_core::{DistributeError, Grasp, ReducedRhs, RowSpace, Wrench};
 
 /// A backend's answer is refined until the equality rows hold to this (relative to the
 /// right-hand side, which is unit norm) ...
@@ -16,6 +16,27 @@ pub struct Reduced {
     space: RowSpace,
     /// `U_r^T D W`, row-major: `rows[i][j]`.
     pub rows: Vec<Vec<f64>>,
+}
+
+/// "Cannot be balanced" as a backend says it: with the certificate that proves it
+/// ([`sfc_core::linearized_certificate`], from the dual point of the backend's optimal `lambda`
+/// when the optimum is past the amplification limit, the ray of the wrench's component outside
+/// the row space, or the wrench's least distance from the cone of `W`), stored in `slot`
+/// (`None` where none holds: the verdict stands uncertified).
+pub fn infeasible(
+    grasp: &Grasp,
+    reduced: &Reduced,
+    w_ext: &Wrench,
+    lambda: Option<&[f64]>,
+    slot: &mut Option<Wrench>,
+) -> DistributeError {
+    let mut hints: Vec<Wrench> = lambda
+        .and_then(|l| sfc_core::support_dual(grasp, l))
+        .into_iter()
+        .collect();
+    hints.push(reduced.space.outside_ray(w_ext));
+    *slot = sfc_core::linearized_certificate(grasp, w_ext, &hints);
+    DistributeError::Infeasible
 }
 
 impl Reduced {

@@ -36,6 +36,8 @@ pub struct Polar {
     space: Option<sfc_core::RowSpace>,
     /// `|u_b| |c| / s` of the last optimal solve (scaled rows), see [`Polar::condition`].
     condition: f64,
+    /// The certificate of the last wrench found infeasible (see [`Distributor::certificate`]).
+    certificate: Option<Wrench>,
 }
 
 impl Polar {
@@ -68,6 +70,7 @@ impl Polar {
         Ok(Polar {
             space: (space.rank() < 6).then_some(space),
             condition: 1.0,
+            certificate: None,
             grasp,
             lp,
             step4: Step4::Corrected,
@@ -308,11 +311,10 @@ impl Polar {
             .collect();
         let sol = sfc_core::nnls(&cols, &scaled);
         // Balanced only within the shared amplification guard, like every answer (NNLS's
-        // lambda costs at least the optimum: robustness soak, seed 264974, 6e8 times the wrench).
+        // lambda costs at least the optimum, so past the limit so is the optimum).
         let cnorm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
         let s_unit = sol.x.iter().sum::<f64>() / cnorm.max(f64::MIN_POSITIVE);
-        sol.residual <= sfc_core::CONE_TOL
-            && s_unit * self.lp.column_norm_max() <= sfc_core::MAX_AMPLIFICATION
+        sol.residual <= sfc_core::CONE_TOL && s_unit <= sfc_core::MAX_AMPLIFICATION
     }
 
     /// See the call in `distribute`: lambda on the tight face if the face pass's lambda costs
@@ -352,6 +354,21 @@ impl Polar {
             .collect()
     }
 
+    /// "Cannot be balanced", with the certificate that proves it where one is found ([`sfc_core::linearized_certificate`]:
+    /// the walk's vertex `u_b` when the optimum is past the amplification limit, the ray of the
+    /// wrench's component outside the row space of a rank-deficient `W`, else the ray of the
+    /// wrench's least distance from the cone of `W`). Where none holds (on some degenerate
+    /// grasps the rays are too short for their round-off) the verdict stands uncertified:
+    /// [`Distributor::certificate`] is `None`.
+    fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
+        let scale = self.lp.scale();
+        let u = self.lp.u();
+        let mut hints = vec![Wrench::from_fn(|i, _| u[i] * scale[i])];
+        hints.extend(self.space.as_ref().map(|s| s.outside_ray(w_ext)));
+        self.certificate = sfc_core::linearized_certificate(&self.grasp, w_ext, &hints);
+        DistributeError::Infeasible
+    }
+
     fn failed(&self, detail: String) -> DistributeError {
         DistributeError::Failed {
             method: self.name.clone(),
@@ -365,6 +382,10 @@ impl Distributor for Polar {
         &self.name
     }
 
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
@@ -372,6 +393,8 @@ impl Distributor for Polar {
         if !self.warm {
             self.lp.reset();
         }
+        self.certificate = None;
+        let original = *w_ext;
         // A rank-deficient W: the component of w_ext outside its row space decides "cannot be
         // balanced" by the same tolerance as every other method (sfc_core::RowSpace), not by
         // whether the walk's round-off finds an unbounded direction; the rest is what (24) sees.
@@ -379,7 +402,12 @@ impl Distributor for Polar {
         let w_ext = match &self.space {
             None => w_ext,
             Some(space) => {
-                projected = space.project(w_ext).ok_or(DistributeError::Infeasible)?;
+                projected = match space.project(w_ext) {
+                    Some(p) => p,
+                    None => {
+                        return Err(self.infeasible(w_ext));
+                    }
+                };
                 &projected
             }
         };
@@ -407,11 +435,15 @@ impl Distributor for Polar {
                 Some(Outcome::Optimal) => {}
                 // The primal simplex's phase 1 cannot carry the wrench: cannot be balanced (a
                 // walk that ended just outside Q*: robustness soak, seed 66872).
-                Some(Outcome::Unbounded) => return Err(DistributeError::Infeasible),
+                Some(Outcome::Unbounded) => {
+                    return Err(self.infeasible(&original));
+                }
                 // Undecided: the distance of the wrench from the cone of W decides (robustness
                 // soak, seed 66872: the primal simplex's basis lost its digits; seed 260234: a
                 // warm walk's "unbounded" was wrong).
-                None if !self.within_cone(&c) => return Err(DistributeError::Infeasible),
+                None if !self.within_cone(&c) => {
+                    return Err(self.infeasible(&original));
+                }
                 // Balanceable, but the primal simplex cannot say how cheaply: the walk's vertex
                 // again, from a cold start, accepted if it leaves Q* by at most GAP_TOL: then
                 // u / (1 + violation) is feasible for (24), so s is within GAP_TOL of the
@@ -469,9 +501,8 @@ impl Distributor for Polar {
         // forces 1e8 times the wrench are round-off of nearly dependent columns, not an answer.
         let cnorm = scaled.iter().map(|x| x * x).sum::<f64>().sqrt();
         let s_scaled: f64 = self.lambda.iter().map(|(_, l)| l).sum();
-        if cnorm > 0.0 && s_scaled / cnorm * self.lp.column_norm_max() > sfc_core::MAX_AMPLIFICATION
-        {
-            return Err(DistributeError::Infeasible);
+        if cnorm > 0.0 && s_scaled / cnorm > sfc_core::MAX_AMPLIFICATION {
+            return Err(self.infeasible(&original));
         }
         let unorm = self.lp.u().iter().map(|x| x * x).sum::<f64>().sqrt();
         self.condition = if s_scaled > 0.0 {

@@ -33,6 +33,8 @@ pub struct Clarabel {
     space: RowSpace,
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
+    /// The certificate of the last infeasible wrench.
+    certificate: Option<Wrench>,
 }
 
 impl std::fmt::Debug for Clarabel {
@@ -214,6 +216,7 @@ impl Clarabel {
             space,
             solver,
             b,
+            certificate: None,
         })
     }
 
@@ -223,12 +226,46 @@ impl Clarabel {
     }
 }
 
+impl Clarabel {
+    /// "Cannot be balanced" with its certificate ([`sfc_core::exact_certificate`]: clarabel's
+    /// multipliers of the equality rows, either sign, which at an optimum past the amplification
+    /// limit are LP (24)'s optimal `u` with the exact cones and at a primal-infeasible stop its
+    /// Farkas ray; and the ray of the wrench's component outside the row space); uncertified
+    /// (`certificate()` is `None`) where none holds.
+    fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
+        let mut hints = vec![self.space.outside_ray(w_ext)];
+        if let Some(solver) = &self.solver {
+            let y: Vec<f64> = solver.solution.z[..self.space.rank()].to_vec();
+            let u = self.space.lift(&y);
+            hints.extend([-u, u]);
+        }
+        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &hints);
+        DistributeError::Infeasible
+    }
+}
+
 impl Distributor for Clarabel {
     fn name(&self) -> &str {
         "socp-clarabel"
     }
 
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
+    }
+
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        self.certificate = None;
+        match self.decide(w_ext) {
+            Err(DistributeError::Infeasible) => Err(self.infeasible(w_ext)),
+            other => other,
+        }
+    }
+}
+
+impl Clarabel {
+    /// Clarabel's own decision; an `Infeasible` here is proven (or refused) by
+    /// [`Distributor::distribute`].
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }

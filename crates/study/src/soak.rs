@@ -58,20 +58,34 @@ pub struct SoakReport {
     /// `verify` with a dual bound within `GAP_TOL`, or an infeasibility certificate that
     /// `sfc_core` accepts, against which clarabel's `s` is at or above the amplification limit).
     pub clarabel_wrong: u64,
+    /// Answers "cannot be balanced" that came without a certificate `sfc_core` accepts
+    /// ([`sfc_core::certifies_infeasible_linearized`], or [`sfc_core::certifies_infeasible`] for
+    /// the exact cones), summed over both methods.
+    pub uncertified: u64,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
 }
 
+/// An answer as the soak counts it: `Some(s)` for forces that pass `verify`, `None` for
+/// "cannot be balanced" (counted in `uncertified` unless `proven`: a certificate that
+/// `sfc_core` accepts came with it), else why not.
 fn judge(
     contacts: &[sfc_core::Contact],
     w: &sfc_core::Wrench,
     r: &Result<Distribution, DistributeError>,
+    proven: bool,
+    uncertified: &mut u64,
 ) -> Result<Option<f64>, String> {
     match r {
         Ok(d) => verify(contacts, w, d, Tolerance::uniform(SOAK_TOL))
             .map(|_| Some(d.s))
             .map_err(|e| format!("answer fails verify: {e}")),
-        Err(DistributeError::Infeasible) => Ok(None),
+        Err(DistributeError::Infeasible) => {
+            if !proven {
+                *uncertified += 1;
+            }
+            Ok(None)
+        }
         Err(e) => Err(format!("error: {e}")),
     }
 }
@@ -86,6 +100,7 @@ struct Part {
     kappa_max: f64,
     certified: u64,
     clarabel_wrong: u64,
+    uncertified: u64,
     out: Vec<Disagreement>,
 }
 
@@ -98,6 +113,7 @@ impl Part {
         self.kappa_max = self.kappa_max.max(p.kappa_max);
         self.certified += p.certified;
         self.clarabel_wrong += p.clarabel_wrong;
+        self.uncertified += p.uncertified;
         self.out.extend(p.out);
     }
 }
@@ -147,7 +163,15 @@ fn one_exact(seed: u64) -> Part {
                 detail,
             })
         };
-        match (judge(&case.contacts, w, &n), judge(&case.contacts, w, &c)) {
+        let exact = |u: Option<sfc_core::Wrench>| {
+            u.is_some_and(|u| sfc_core::certifies_infeasible(&case.contacts, w, &u).is_ok())
+        };
+        let (pn, pc) = (exact(native.certificate()), exact(clarabel.certificate()));
+        let (jn, jc) = (
+            judge(&case.contacts, w, &n, pn, &mut part.uncertified),
+            judge(&case.contacts, w, &c, pc, &mut part.uncertified),
+        );
+        match (jn, jc) {
             (Ok(Some(a)), Ok(Some(b))) => {
                 if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
                     part.opt += 1;
@@ -188,6 +212,7 @@ fn one_exact(seed: u64) -> Part {
 fn one(seed: u64, backend: &str) -> Part {
     let mut out = Vec::new();
     let (mut n, mut opt, mut inf, mut conditioned, mut kappa_max) = (0, 0, 0, 0, 0.0_f64);
+    let mut uncertified = 0;
     let case = match hard::case(seed) {
         Ok(c) => c,
         Err(e) => {
@@ -241,9 +266,26 @@ fn one(seed: u64, backend: &str) -> Part {
     };
     for (i, w) in case.wrenches.iter().enumerate() {
         n += 1;
-        let p = judge(g.contacts(), w, &polar.distribute(w));
+        let linearized = |u: Option<sfc_core::Wrench>| {
+            u.is_some_and(|u| sfc_core::certifies_infeasible_linearized(&g, w, &u).is_ok())
+        };
+        let rp = polar.distribute(w);
+        let p = judge(
+            g.contacts(),
+            w,
+            &rp,
+            linearized(polar.certificate()),
+            &mut uncertified,
+        );
         let kappa = polar.condition();
-        let l = judge(g.contacts(), w, &lp.distribute(w));
+        let rl = lp.distribute(w);
+        let l = judge(
+            g.contacts(),
+            w,
+            &rl,
+            linearized(lp.certificate()),
+            &mut uncertified,
+        );
         match (p, l) {
             (Ok(Some(a)), Ok(Some(b))) => {
                 let scale = a.abs().max(b.abs());
@@ -272,6 +314,7 @@ fn one(seed: u64, backend: &str) -> Part {
         kappa_max,
         certified: 0,
         clarabel_wrong: 0,
+        uncertified,
         out,
     }
 }
@@ -325,6 +368,7 @@ fn run_with(
     report.kappa_max = all.kappa_max;
     report.certified = all.certified;
     report.clarabel_wrong = all.clarabel_wrong;
+    report.uncertified = all.uncertified;
     report.disagreements = all.out;
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report

@@ -51,10 +51,7 @@ pub fn reference_s(grasp: &Grasp, w_ext: &Wrench) -> Result<Option<f64>, String>
     if outside > 1e-9 * c.norm() {
         return Ok(None);
     }
-    let colmax = (0..cols.len())
-        .map(|j| w.column(j).norm())
-        .fold(0.0, f64::max);
-    let accept = |s: f64| (s * colmax <= 1e8).then_some(s * cn);
+    let accept = |s: f64| (s <= 1e8).then_some(s * cn);
     let forward: Vec<usize> = (0..cols.len()).collect();
     match one_norm(&rows, &rhs, &forward) {
         Ok(s) => Ok(s.and_then(accept)),

@@ -413,12 +413,6 @@ impl Native {
         self.bounds
     }
 
-    /// The certificate of the last wrench found infeasible: a `u` (in the wrench's dual units,
-    /// `1/N` and `1/(N mm)`) in the exact polar set with `-w_ext^T u >= MAX_AMPLIFICATION |D w_ext|`.
-    pub fn certificate(&self) -> Option<Wrench> {
-        self.certificate
-    }
-
     /// Whether this solve starts warm: when allowed and possible, while warm solves have been
     /// the cheaper; the other way every `EXPLORE`-th solve, so that a change of regime (a
     /// trajectory after unrelated wrenches, or back) is seen.
@@ -492,6 +486,12 @@ fn failed(detail: &str) -> DistributeError {
 impl Distributor for Native {
     fn name(&self) -> &str {
         "socp"
+    }
+
+    /// The certificate of the last wrench found infeasible: a `u` (in the wrench's dual units,
+    /// `1/N` and `1/(N mm)`) in the exact polar set with `-w_ext^T u >= MAX_AMPLIFICATION |D w_ext|`.
+    fn certificate(&self) -> Option<Wrench> {
+        self.certificate
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
