@@ -1,6 +1,6 @@
 //! The 1-norm LP on clarabel's interior-point method.
 
-use crate::reduce::Reduced;
+use crate::reduce::{Proof, Reduced};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
@@ -24,11 +24,8 @@ pub struct Clarabel {
     reduced: Reduced,
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
-    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
-    certificate: Option<Wrench>,
-    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
-    /// its dual point is the certificate's first candidate.
-    past_limit: Option<Vec<f64>>,
+    /// The certificate of the last infeasible wrench and its evidence.
+    proof: Proof,
 }
 
 impl std::fmt::Debug for Clarabel {
@@ -91,8 +88,7 @@ impl Clarabel {
             None
         };
         Ok(Clarabel {
-            certificate: None,
-            past_limit: None,
+            proof: Proof::default(),
             grasp,
             reduced,
             solver,
@@ -107,28 +103,19 @@ impl Distributor for Clarabel {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.certificate = None;
-        self.past_limit = None;
-        match self.decide(w_ext) {
-            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
-                &self.grasp,
-                &self.reduced,
-                w_ext,
-                self.past_limit.as_deref(),
-                &mut self.certificate,
-            )),
-            other => other,
-        }
+        self.proof.clear();
+        let result = self.decide(w_ext);
+        self.proof.prove(&self.grasp, &self.reduced, w_ext, result)
     }
 
     fn certificate(&self) -> Option<Wrench> {
-        self.certificate
+        self.proof.certificate
     }
 }
 
 impl Clarabel {
-    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
-    /// [`Distributor::distribute`].
+    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
+    /// `Infeasible`.
     fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
@@ -170,7 +157,7 @@ impl Clarabel {
             .reduced
             .believable(lambda.iter().sum::<f64>() / rhs.norm)
         {
-            self.past_limit = Some(lambda);
+            self.proof.past_limit = Some(lambda);
             return Err(DistributeError::Infeasible);
         }
         let forces = self.grasp.forces_from_lambda(&lambda);

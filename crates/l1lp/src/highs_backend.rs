@@ -1,6 +1,6 @@
 //! The 1-norm LP on HiGHS (feature `highs`; HiGHS is built from C++ source).
 
-use crate::reduce::{ACCEPT_TOL, REFINE_TOL, Reduced};
+use crate::reduce::{ACCEPT_TOL, Proof, REFINE_TOL, Reduced};
 use highs::{Col, HighsModelStatus, Model, RowProblem, Sense};
 use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
 
@@ -30,11 +30,8 @@ pub struct Highs {
     y: Vec<Col>,
     /// `|a_j|` in the reduced rows: HiGHS sees unit columns `a_j / |a_j|` with costs `1 / |a_j|`.
     norms: Vec<f64>,
-    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
-    certificate: Option<Wrench>,
-    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
-    /// its dual point is the certificate's first candidate.
-    past_limit: Option<Vec<f64>>,
+    /// The certificate of the last infeasible wrench and its evidence.
+    proof: Proof,
 }
 
 impl std::fmt::Debug for Highs {
@@ -64,8 +61,7 @@ impl Highs {
             .collect();
         let (model, y) = Self::build(&reduced, &norms)?;
         Ok(Highs {
-            certificate: None,
-            past_limit: None,
+            proof: Proof::default(),
             norms,
             grasp,
             reduced,
@@ -209,28 +205,19 @@ impl Distributor for Highs {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.certificate = None;
-        self.past_limit = None;
-        match self.decide(w_ext) {
-            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
-                &self.grasp,
-                &self.reduced,
-                w_ext,
-                self.past_limit.as_deref(),
-                &mut self.certificate,
-            )),
-            other => other,
-        }
+        self.proof.clear();
+        let result = self.decide(w_ext);
+        self.proof.prove(&self.grasp, &self.reduced, w_ext, result)
     }
 
     fn certificate(&self) -> Option<Wrench> {
-        self.certificate
+        self.proof.certificate
     }
 }
 
 impl Highs {
-    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
-    /// [`Distributor::distribute`].
+    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
+    /// `Infeasible`.
     fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
@@ -316,7 +303,7 @@ impl Highs {
                     .reduced
                     .believable(lambda.iter().sum::<f64>() / rhs.norm)
                 {
-                    self.past_limit = Some(lambda);
+                    self.proof.past_limit = Some(lambda);
                     Err(DistributeError::Infeasible)
                 } else if r > ACCEPT_TOL || best.doubt > DOUBT_TOL {
                     Err(failed(format!(

@@ -1,6 +1,6 @@
 //! The 1-norm LP on microlp, a pure-Rust simplex.
 
-use crate::reduce::{ACCEPT_TOL, Reduced};
+use crate::reduce::{ACCEPT_TOL, Proof, Reduced};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
 
@@ -23,11 +23,8 @@ pub struct MicroLp {
     /// repeats all its columns, which only makes the simplex degenerate). The others get
     /// `lambda = 0`, which loses nothing: twins are interchangeable.
     unique: Vec<usize>,
-    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
-    certificate: Option<Wrench>,
-    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
-    /// its dual point is the certificate's first candidate.
-    past_limit: Option<Vec<f64>>,
+    /// The certificate of the last infeasible wrench and its evidence.
+    proof: Proof,
 }
 
 impl MicroLp {
@@ -54,8 +51,7 @@ impl MicroLp {
             })
             .collect();
         MicroLp {
-            certificate: None,
-            past_limit: None,
+            proof: Proof::default(),
             grasp,
             reduced,
             sparse_rows,
@@ -138,28 +134,19 @@ impl Distributor for MicroLp {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.certificate = None;
-        self.past_limit = None;
-        match self.decide(w_ext) {
-            Err(DistributeError::Infeasible) => Err(crate::reduce::infeasible(
-                &self.grasp,
-                &self.reduced,
-                w_ext,
-                self.past_limit.as_deref(),
-                &mut self.certificate,
-            )),
-            other => other,
-        }
+        self.proof.clear();
+        let result = self.decide(w_ext);
+        self.proof.prove(&self.grasp, &self.reduced, w_ext, result)
     }
 
     fn certificate(&self) -> Option<Wrench> {
-        self.certificate
+        self.proof.certificate
     }
 }
 
 impl MicroLp {
-    /// The backend's own decision; an `Infeasible` here is proven (or refused) by
-    /// [`Distributor::distribute`].
+    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
+    /// `Infeasible`.
     fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
@@ -218,7 +205,7 @@ impl MicroLp {
         };
         let s_unit: f64 = lambda.iter().sum();
         if !self.reduced.believable(s_unit) {
-            self.past_limit = Some(lambda);
+            self.proof.past_limit = Some(lambda);
             return Err(DistributeError::Infeasible);
         }
         let lambda: Vec<f64> = lambda.iter().map(|l| l.max(0.0) * rhs.norm).collect();

@@ -1,6 +1,6 @@
 //! Per-grasp preprocessing shared by the backends: the reduced rows of `W`.
 
-use sfc_core::{DistributeError, Grasp, ReducedRhs, RowSpace, Wrench};
+use sfc_core::{DistributeError, Distribution, Grasp, ReducedRhs, RowSpace, Wrench};
 
 /// A backend's answer is refined until the equality rows hold to this (relative to the
 /// right-hand side, which is unit norm) ...
@@ -18,25 +18,48 @@ pub struct Reduced {
     pub rows: Vec<Vec<f64>>,
 }
 
-/// "Cannot be balanced" as a backend says it: with the certificate that proves it
-/// ([`sfc_core::linearized_certificate`], from the dual point of the backend's optimal `lambda`
-/// when the optimum is past the amplification limit, the ray of the wrench's component outside
-/// the row space, or the wrench's least distance from the cone of `W`), stored in `slot`
-/// (`None` where none holds: the verdict stands uncertified).
-pub fn infeasible(
-    grasp: &Grasp,
-    reduced: &Reduced,
-    w_ext: &Wrench,
-    lambda: Option<&[f64]>,
-    slot: &mut Option<Wrench>,
-) -> DistributeError {
-    let mut hints: Vec<Wrench> = lambda
-        .and_then(|l| sfc_core::support_dual(grasp, l))
-        .into_iter()
-        .collect();
-    hints.push(reduced.space.outside_ray(w_ext));
-    *slot = sfc_core::linearized_certificate(grasp, w_ext, &hints);
-    DistributeError::Infeasible
+/// What stands behind a backend's "cannot be balanced": the certificate of the last infeasible
+/// wrench, and the evidence it is built from.
+#[derive(Debug, Clone, Default)]
+pub struct Proof {
+    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
+    pub certificate: Option<Wrench>,
+    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
+    /// its dual point is the certificate's first candidate.
+    pub past_limit: Option<Vec<f64>>,
+}
+
+impl Proof {
+    /// Forgets the last wrench's.
+    pub fn clear(&mut self) {
+        self.certificate = None;
+        self.past_limit = None;
+    }
+
+    /// A backend's `result` for `w_ext`, with "cannot be balanced" given its certificate
+    /// ([`sfc_core::linearized_certificate`], from the dual point of the optimal `lambda` when
+    /// the optimum is past the amplification limit, the ray of the wrench's component outside
+    /// the row space, or the wrench's least distance from the cone of `W`); `certificate` stays
+    /// `None` where none holds (the verdict stands uncertified).
+    pub fn prove(
+        &mut self,
+        grasp: &Grasp,
+        reduced: &Reduced,
+        w_ext: &Wrench,
+        result: Result<Distribution, DistributeError>,
+    ) -> Result<Distribution, DistributeError> {
+        if matches!(result, Err(DistributeError::Infeasible)) {
+            let mut hints: Vec<Wrench> = self
+                .past_limit
+                .as_deref()
+                .and_then(|l| sfc_core::support_dual(grasp, l))
+                .into_iter()
+                .collect();
+            hints.push(reduced.space.outside_ray(w_ext));
+            self.certificate = sfc_core::linearized_certificate(grasp, w_ext, &hints);
+        }
+        result
+    }
 }
 
 impl Reduced {

@@ -379,11 +379,6 @@ impl PolarLp {
         &self.scale
     }
 
-    /// The largest norm of a scaled column, `max_j |w_j|`.
-    pub fn column_norm_max(&self) -> f64 {
-        self.wmax
-    }
-
     /// Grasp-only work for fast cold solves: the optimal vertices of (24) for the twelve
     /// directions `+-e_i` and the eight `(+-1, +-1, +-1)` force and moment corners (in scaled
     /// coordinates). A cold solve then starts at the saved vertex with the largest `c^T u`,

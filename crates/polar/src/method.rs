@@ -354,10 +354,10 @@ impl Polar {
             .collect()
     }
 
-    /// "Cannot be balanced", with the certificate that proves it where one is found ([`sfc_core::linearized_certificate`]:
-    /// the walk's vertex `u_b` when the optimum is past the amplification limit, the ray of the
-    /// wrench's component outside the row space of a rank-deficient `W`, else the ray of the
-    /// wrench's least distance from the cone of `W`). Where none holds (on some degenerate
+    /// "Cannot be balanced", with the certificate that proves it where one is found
+    /// ([`sfc_core::linearized_certificate`]: the walk's vertex `u_b` when the optimum is past
+    /// the amplification limit, the ray of the wrench's component outside the row space of a
+    /// rank-deficient `W`, else the ray of the wrench's least distance from the cone of `W`). Where none holds (on some degenerate
     /// grasps the rays are too short for their round-off) the verdict stands uncertified:
     /// [`Distributor::certificate`] is `None`.
     fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {

@@ -263,8 +263,8 @@ impl Distributor for Clarabel {
 }
 
 impl Clarabel {
-    /// Clarabel's own decision; an `Infeasible` here is proven (or refused) by
-    /// [`Distributor::distribute`].
+    /// Clarabel's own decision; [`Distributor::distribute`] adds the certificate of an
+    /// `Infeasible`.
     fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
