@@ -52,12 +52,17 @@ pub const BACKENDS: &[&str] = &[
 
 /// The l1lp method on the backend `name` (`microlp`, `clarabel`, `highs`); `None` if no such
 /// backend is compiled in.
-pub fn backend(name: &str, grasp: Grasp) -> Option<Result<Box<dyn Distributor>, DistributeError>> {
+pub fn backend(
+    name: &str,
+    grasp: Grasp,
+) -> Option<Result<Box<dyn Distributor + Send>, DistributeError>> {
     match name {
         "microlp" => Some(Ok(Box::new(MicroLp::new(grasp)))),
-        "clarabel" => Some(Clarabel::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        "clarabel" => {
+            Some(Clarabel::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>))
+        }
         #[cfg(feature = "highs")]
-        "highs" => Some(Highs::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        "highs" => Some(Highs::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>)),
         _ => None,
     }
 }

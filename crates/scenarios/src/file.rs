@@ -154,16 +154,40 @@ fn in_range(path: impl Fn() -> String, values: &[f64]) -> Result<(), ScenarioErr
     Ok(())
 }
 
+/// Checks wrench `index` of a scenario the way the file's loader does (every component finite and
+/// of magnitude at most [`MAX_MAGNITUDE`]), for wrenches that arrive another way (an array).
+pub fn check_wrench(index: usize, w: &[f64; 6]) -> Result<(), ScenarioError> {
+    for (c, x) in w.iter().enumerate() {
+        in_range(|| format!("wrenches[{index}][{c}]"), &[*x])?;
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// Parses and validates a scenario file. Unknown fields are errors; every error names the
     /// field, with the contact or wrench index.
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let file: ScenarioFile =
-            serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Format {
-                path: e.path().to_string(),
-                message: e.inner().to_string(),
-            })?;
+        // The plain parse is the fast one; only a refused file is parsed again with the path
+        // tracked (serde_path_to_error costs about as much as the parse), to name the field.
+        let file: ScenarioFile = match serde_json::from_str(text) {
+            Ok(file) => file,
+            Err(_) => {
+                let de = &mut serde_json::Deserializer::from_str(text);
+                let e = match serde_path_to_error::deserialize::<_, ScenarioFile>(de) {
+                    Err(e) => e,
+                    Ok(_) => {
+                        return Err(ScenarioError::invalid(
+                            ".",
+                            "refused by the parser, accepted on the second reading",
+                        ));
+                    }
+                };
+                return Err(ScenarioError::Format {
+                    path: e.path().to_string(),
+                    message: e.inner().to_string(),
+                });
+            }
+        };
         if file.contacts.is_empty() {
             return Err(ScenarioError::invalid(
                 "contacts",
@@ -195,9 +219,7 @@ impl Scenario {
             })
             .collect::<Result<Vec<_>, _>>()?;
         for (k, w) in file.wrenches.iter().enumerate() {
-            for (c, x) in w.iter().enumerate() {
-                in_range(|| format!("wrenches[{k}][{c}]"), &[*x])?;
-            }
+            check_wrench(k, w)?;
         }
         let wrenches = file.wrenches.iter().map(|w| Wrench::from(*w)).collect();
         if let Some(times) = &file.times {

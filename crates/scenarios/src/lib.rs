@@ -28,4 +28,4 @@ pub mod hard;
 pub mod scaling;
 pub mod suite;
 
-pub use file::{MAX_MAGNITUDE, Scenario, ScenarioError};
+pub use file::{MAX_MAGNITUDE, Scenario, ScenarioError, check_wrench};

@@ -44,13 +44,17 @@ use sfc_core::{Contact, DistributeError, Distributor};
 pub const BACKENDS: &[&str] = &["native", "clarabel"];
 
 /// The exact method on the backend `name` (`native` or `clarabel`); `None` for another name.
+/// `warm` allows the native backend's warm start ([`Native::warm_start`]); clarabel has none.
 pub fn backend(
     name: &str,
     contacts: Vec<Contact>,
-) -> Option<Result<Box<dyn Distributor>, DistributeError>> {
+    warm: bool,
+) -> Option<Result<Box<dyn Distributor + Send>, DistributeError>> {
     match name {
-        "native" => Some(Ok(Box::new(Native::new(contacts)))),
-        "clarabel" => Some(Clarabel::new(contacts).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        "native" => Some(Ok(Box::new(Native::new(contacts).warm_start(warm)))),
+        "clarabel" => {
+            Some(Clarabel::new(contacts).map(|b| Box::new(b) as Box<dyn Distributor + Send>))
+        }
         _ => None,
     }
 }

@@ -10,11 +10,11 @@ use sfc_scenarios::suite;
 use sfc_socp::{BACKENDS, Native, SOCP_TOL, backend};
 
 /// Every backend of the exact method, built for `contacts`.
-fn exact_methods(contacts: &[Contact]) -> Vec<Box<dyn Distributor>> {
+fn exact_methods(contacts: &[Contact]) -> Vec<Box<dyn Distributor + Send>> {
     BACKENDS
         .iter()
         .map(|name| {
-            backend(name, contacts.to_vec())
+            backend(name, contacts.to_vec(), true)
                 .expect("a backend")
                 .expect("builds")
         })

@@ -37,7 +37,7 @@ proptest! {
         let g = Grasp::new(contacts.clone(), Linearization::new(j, k).expect("valid")).expect("valid");
         let lin = Polar::new(g).distribute(&w);
         for name in BACKENDS {
-            let exact = backend(name, contacts.clone()).expect("a backend").expect("builds").distribute(&w);
+            let exact = backend(name, contacts.clone(), true).expect("a backend").expect("builds").distribute(&w);
             match (&exact, &lin) {
                 (Ok(e), Ok(p)) => {
                     prop_assert!(e.s <= p.s * (1.0 + 100.0 * SOCP_TOL) + 1e-12, "{name}: {} > {}", e.s, p.s);

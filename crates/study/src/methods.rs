@@ -78,7 +78,7 @@ impl Method {
             Method::Socp("native") => {
                 Box::new(sfc_socp::Native::new(contacts.to_vec()).warm_start(false))
             }
-            Method::Socp(b) => match sfc_socp::backend(b, contacts.to_vec()) {
+            Method::Socp(b) => match sfc_socp::backend(b, contacts.to_vec(), true) {
                 Some(r) => r?,
                 None => {
                     return Err(DistributeError::Failed {
