@@ -7,6 +7,7 @@
 //! output streams out, with no process-global state, so that the binary, the tests and the fuzz
 //! target all go through the same code.
 
+mod batch;
 mod closure;
 pub mod input;
 mod inspect;
@@ -18,10 +19,10 @@ pub use closure::closure_report;
 pub use input::Failure;
 pub use recommend::recommend_report;
 pub use scenario::{FLASK_MODELS, MAX_FLASK_POINTS, flask_json};
-pub use solve::{Method, Point, SolveSpec, Solver};
+pub use solve::{Method, Output, Point, SendSolver, SolveSpec, Solver};
 
 use clap::{Parser, Subcommand, ValueEnum};
-use std::io::Read;
+use std::io::{Read, Write};
 
 #[derive(Parser)]
 #[command(
@@ -64,28 +65,16 @@ enum Command {
     Solve {
         /// Scenario file (JSON), or `-` for standard input.
         file: String,
-        /// The method.
-        #[arg(long, value_enum)]
-        method: MethodArg,
-        /// The method's solver backend: for l1lp microlp (default), clarabel, highs (with the
-        /// cargo feature `highs`); for socp native (default, the structure-exploiting interior
-        /// point) or clarabel.
-        #[arg(long)]
-        backend: Option<String>,
         #[command(flatten)]
-        lin: LinArgs,
-        /// Step 4 of the polar method: corrected (default) or as the paper writes eq. (20).
-        #[arg(long, value_enum, default_value_t = Step4Arg::Corrected)]
-        step4: Step4Arg,
-        /// Print counts, the sum of s and timing instead of every point.
-        #[arg(long)]
-        summary: bool,
-        /// With the polar method: also solve on the circumscribed cones, and give each point
-        /// `s_lower` (a lower bound on the exact least s) and `gap` (`s / s_lower - 1`, a bound on
-        /// the relative excess over the exact optimum), no SOCP needed.
-        #[arg(long)]
-        bracket: bool,
+        flags: SolveFlags,
+        /// What to print: the whole document (json, the default), one JSON object per point
+        /// (jsonl), or a table with one row per point (csv). Written as it solves.
+        #[arg(long, value_enum)]
+        format: Option<Format>,
     },
+    /// Many grasps in one run: FILE (or `-`) holds one scenario object per line (JSON Lines).
+    #[command(subcommand)]
+    Batch(BatchCommand),
     /// The cheapest (J, K) whose certified gap (or, with --exact, true excess over the SOCP) is
     /// at most the tolerance on every wrench of the file. Cells are tried in order of primitive
     /// wrenches (ties by measured time), J <= 128, K <= 12, at most 1024 edges per contact.
@@ -115,6 +104,82 @@ enum Command {
     /// Scenario files of the paper's example.
     #[command(subcommand)]
     Scenario(ScenarioCommand),
+}
+
+/// `sfc solve`'s flags, shared with `sfc batch solve`.
+#[derive(clap::Args)]
+struct SolveFlags {
+    /// The method.
+    #[arg(long, value_enum)]
+    method: MethodArg,
+    /// The method's solver backend: for l1lp microlp (default), clarabel, highs (with the
+    /// cargo feature `highs`); for socp native (default, the structure-exploiting interior
+    /// point) or clarabel.
+    #[arg(long)]
+    backend: Option<String>,
+    #[command(flatten)]
+    lin: LinArgs,
+    /// Step 4 of the polar method: corrected (default) or as the paper writes eq. (20).
+    #[arg(long, value_enum, default_value_t = Step4Arg::Corrected)]
+    step4: Step4Arg,
+    /// Print counts, the sum of s and timing instead of every point.
+    #[arg(long)]
+    summary: bool,
+    /// With the polar method: also solve on the circumscribed cones, and give each point
+    /// `s_lower` (a lower bound on the exact least s) and `gap` (`s / s_lower - 1`, a bound on
+    /// the relative excess over the exact optimum), no SOCP needed.
+    #[arg(long)]
+    bracket: bool,
+}
+
+impl SolveFlags {
+    fn spec(&self) -> SolveSpec {
+        SolveSpec {
+            method: match self.method {
+                MethodArg::Polar => Method::Polar,
+                MethodArg::L1lp => Method::L1lp,
+                MethodArg::Socp => Method::Socp,
+            },
+            backend: self.backend.clone(),
+            j: self.lin.j,
+            k: self.lin.k,
+            paper_step4: matches!(self.step4, Step4Arg::Paper),
+            warm: true,
+            bracket: self.bracket,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum BatchCommand {
+    /// `sfc solve` on every line: one output line per input line, in order, each the document of
+    /// `sfc solve --format json` (or with --summary the summary) plus "line".
+    Solve {
+        /// JSON Lines file (one scenario object per line), or `-` for standard input.
+        file: String,
+        #[command(flatten)]
+        flags: SolveFlags,
+        /// Threads (default: all cores); grasps run in parallel, output stays in order.
+        #[arg(long, allow_negative_numbers = true)]
+        threads: Option<i64>,
+    },
+    /// `sfc closure` on every line, plus "line".
+    Closure {
+        /// JSON Lines file (one scenario object per line), or `-` for standard input.
+        file: String,
+        #[command(flatten)]
+        lin: LinArgs,
+        /// Threads (default: all cores); grasps run in parallel, output stays in order.
+        #[arg(long, allow_negative_numbers = true)]
+        threads: Option<i64>,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    Json,
+    Jsonl,
+    Csv,
 }
 
 #[derive(Subcommand)]
@@ -158,38 +223,57 @@ enum FlaskModel {
     SoftElliptic,
 }
 
-fn dispatch(cli: Cli, stdin: &mut dyn Read) -> Result<String, Failure> {
-    match cli.command {
-        Command::Inspect { file, lin } => {
-            inspect::inspect(&file, stdin, lin.j, lin.k).map(|v| v.to_string())
-        }
+/// Runs the subcommand, writing its output to `out` (the streaming ones as they go). `Ok(code)`:
+/// the exit status of a run that wrote all it had to (a batch with bad lines ends with 2).
+fn dispatch(
+    cli: Cli,
+    stdin: &mut dyn Read,
+    out: &mut dyn Write,
+    progress: bool,
+) -> Result<u8, Failure> {
+    let text = match cli.command {
+        Command::Inspect { file, lin } => inspect::inspect(&file, stdin, lin.j, lin.k)?.to_string(),
         Command::Closure { file, lin } => {
             let s = input::load(&file, stdin)?;
-            closure_report(&s.contacts, lin.j, lin.k).map(|v| v.to_string())
+            closure_report(&s.contacts, lin.j, lin.k)?.to_string()
         }
         Command::Solve {
             file,
-            method,
-            backend,
-            lin,
-            step4,
-            summary,
-            bracket,
+            flags,
+            format,
         } => {
-            let spec = SolveSpec {
-                method: match method {
-                    MethodArg::Polar => Method::Polar,
-                    MethodArg::L1lp => Method::L1lp,
-                    MethodArg::Socp => Method::Socp,
-                },
-                backend,
-                j: lin.j,
-                k: lin.k,
-                paper_step4: matches!(step4, Step4Arg::Paper),
-                warm: true,
-                bracket,
+            let output = match (flags.summary, format) {
+                (true, None | Some(Format::Json)) => Output::Summary,
+                (true, Some(_)) => {
+                    return Err(input::input(
+                        "--format: --summary prints one JSON object; give --summary or --format, not both",
+                    ));
+                }
+                (false, None | Some(Format::Json)) => Output::Json,
+                (false, Some(Format::Jsonl)) => Output::Jsonl,
+                (false, Some(Format::Csv)) => Output::Csv,
             };
-            solve::solve(&file, stdin, &spec, summary).map(|v| v.to_string())
+            let spec = flags.spec();
+            spec.check()?;
+            let s = input::load(&file, stdin)?;
+            solve::solve_scenario(&s, &spec, output, None, out)?;
+            return Ok(0);
+        }
+        Command::Batch(BatchCommand::Solve {
+            file,
+            flags,
+            threads,
+        }) => {
+            let spec = flags.spec();
+            let job = batch::Job::Solve {
+                spec,
+                summary: flags.summary,
+            };
+            return batch::batch(&file, stdin, batch::threads(threads)?, &job, out, progress);
+        }
+        Command::Batch(BatchCommand::Closure { file, lin, threads }) => {
+            let job = batch::Job::Closure { j: lin.j, k: lin.k };
+            return batch::batch(&file, stdin, batch::threads(threads)?, &job, out, progress);
         }
         Command::Recommend {
             file,
@@ -206,8 +290,7 @@ fn dispatch(cli: Cli, stdin: &mut dyn Read) -> Result<String, Failure> {
             };
             recommend::check(tolerance, limits)?;
             let s = input::load(&file, stdin)?;
-            recommend_report(&file, &s.contacts, &s.wrenches, tolerance, exact, limits)
-                .map(|v| v.to_string())
+            recommend_report(&file, &s.contacts, &s.wrenches, tolerance, exact, limits)?.to_string()
         }
         Command::Scenario(ScenarioCommand::Flask {
             points,
@@ -219,9 +302,13 @@ fn dispatch(cli: Cli, stdin: &mut dyn Read) -> Result<String, Failure> {
                 FlaskModel::SoftLinear => "soft-linear",
                 FlaskModel::SoftElliptic => "soft-elliptic",
             };
-            flask_json(points, model, mu, mu_s)
+            flask_json(points, model, mu, mu_s)?
         }
-    }
+    };
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.write_all(b"\n"))
+        .map_err(|e| Failure::Internal(format!("stdout: {e}")))?;
+    Ok(0)
 }
 
 /// What one invocation of `sfc` produced.
@@ -281,32 +368,87 @@ fn clap_error(e: &clap::Error) -> Outcome {
     }
 }
 
-/// Runs `sfc` with `args` (the first is the program name) and `stdin` for `-`.
+/// Runs `sfc` with `args` (the first is the program name) and `stdin` for `-`, collecting what it
+/// writes; on failure `stdout` is empty (what a streaming subcommand wrote before the failure is
+/// dropped).
 pub fn run<I, T>(args: I, stdin: &mut dyn Read) -> Outcome
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let mut buf = Vec::new();
+    let (mut o, finished) = run_inner(args, stdin, &mut buf, false);
+    if finished {
+        o.stdout = String::from_utf8_lossy(&buf).into_owned();
+    }
+    o
+}
+
+/// Runs `sfc` writing its output to `stdout` as it goes (the binary passes a buffered standard
+/// output): `sfc solve` and `sfc batch` stream, so a long trajectory or a grasp database needs no
+/// memory per point. The returned [`Outcome`] carries the exit status and standard error (its
+/// `stdout` holds only `--help` and `--version` text). An internal failure in the middle of a
+/// stream leaves what was written before it, and exit status 1. `progress`: draw a progress line
+/// on standard error (`sfc batch`; the binary asks for it when standard error is a terminal).
+pub fn run_to<I, T>(
+    args: I,
+    stdin: &mut dyn Read,
+    stdout: &mut dyn Write,
+    progress: bool,
+) -> Outcome
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    run_inner(args, stdin, stdout, progress).0
+}
+
+/// The outcome, and whether the subcommand wrote all its output (a batch whose bad lines got
+/// their error records did; a refused flag or file did not).
+fn run_inner<I, T>(
+    args: I,
+    stdin: &mut dyn Read,
+    stdout: &mut dyn Write,
+    progress: bool,
+) -> (Outcome, bool)
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
-        Err(e) => return clap_error(&e),
+        Err(e) => return (clap_error(&e), false),
     };
-    match dispatch(cli, stdin) {
-        Ok(out) => Outcome {
-            code: 0,
-            stdout: format!("{out}\n"),
-            stderr: String::new(),
-        },
-        Err(Failure::Input(msg)) => Outcome {
-            code: 2,
-            stdout: String::new(),
-            stderr: format!("error: {}\n", one_line(&msg)),
-        },
-        Err(Failure::Internal(msg)) => Outcome {
-            code: 1,
-            stdout: String::new(),
-            stderr: format!("internal error: {}\n", one_line(&msg)),
-        },
+    match dispatch(cli, stdin, stdout, progress) {
+        Ok(code) => (
+            Outcome {
+                code,
+                stdout: String::new(),
+                stderr: if code == 0 {
+                    String::new()
+                } else {
+                    "error: some lines were not answered; each one's \"error\" says why\n"
+                        .to_string()
+                },
+            },
+            true,
+        ),
+        Err(Failure::Input(msg)) => (
+            Outcome {
+                code: 2,
+                stdout: String::new(),
+                stderr: format!("error: {}\n", one_line(&msg)),
+            },
+            false,
+        ),
+        Err(Failure::Internal(msg)) => (
+            Outcome {
+                code: 1,
+                stdout: String::new(),
+                stderr: format!("internal error: {}\n", one_line(&msg)),
+            },
+            false,
+        ),
     }
 }
 

@@ -5,8 +5,11 @@
 //! same errors.
 
 use crate::input::{Failure, grasp, input, linearization};
-use sfc_core::{Contact, DistributeError, Distribution, Distributor, Wrench};
+use serde::Serialize;
+use sfc_core::{Contact, ContactForce, DistributeError, Distribution, Distributor, Wrench};
 use sfc_polar::{Polar, Step4};
+use sfc_scenarios::Scenario;
+use std::io::Write;
 use std::time::Instant;
 
 /// The method of force distribution.
@@ -67,6 +70,26 @@ impl SolveSpec {
         }
         Ok(())
     }
+
+    /// Every flag, refused before any grasp is seen: [`SolveSpec::check`], `J` and `K`, and the
+    /// backend's name (`sfc batch solve`, the Python package).
+    pub fn validate(&self) -> Result<(), Failure> {
+        self.check()?;
+        linearization(self.j, self.k)?;
+        if let Some(b) = &self.backend {
+            match self.method {
+                Method::Polar => return Err(polar_has_no_backends(b)),
+                Method::L1lp if !sfc_l1lp::BACKENDS.contains(&b.as_str()) => {
+                    return Err(unknown_l1lp_backend(b, false));
+                }
+                Method::Socp if !sfc_socp::BACKENDS.contains(&b.as_str()) => {
+                    return Err(unknown_socp_backend(b));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The bracket of one point: `s_lower` from the circumscribed cones (`None` where they cannot
@@ -95,62 +118,136 @@ pub struct Point {
     pub bracket: Option<Bracket>,
 }
 
-/// A method built once for a grasp, asked for one wrench after another.
-pub struct Solver {
-    method: Box<dyn Distributor + Send>,
+/// A method built once for a grasp, asked for one wrench after another. `D` is the kind of method
+/// object: `dyn Distributor` (the command line; every backend) or `dyn Distributor + Send`
+/// ([`SendSolver`], which may move between threads: the Python package's pools).
+pub struct Solver<D: ?Sized = dyn Distributor> {
+    method: Box<D>,
     /// The circumscribed cones' polar method, for `s_lower`.
     outer: Option<Polar>,
 }
 
-impl Solver {
+/// A [`Solver`] that may move between threads (every backend but HiGHS, whose model is a C
+/// object).
+pub type SendSolver = Solver<dyn Distributor + Send>;
+
+/// The two kinds of method object a [`Solver`] holds, and how each is built.
+pub trait MethodObject: Distributor {
+    /// Whether the method object may move between threads.
+    const MOVABLE: bool;
+    /// The polar method, boxed.
+    fn polar(p: Polar) -> Box<Self>;
+    /// An l1lp backend by name (`None`: not compiled in, or not of this kind).
+    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>>;
+    /// A socp backend by name.
+    fn socp(
+        name: &str,
+        contacts: Vec<Contact>,
+        warm: bool,
+    ) -> Option<Result<Box<Self>, DistributeError>>;
+}
+
+impl MethodObject for dyn Distributor {
+    const MOVABLE: bool = false;
+    fn polar(p: Polar) -> Box<Self> {
+        Box::new(p)
+    }
+    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
+        sfc_l1lp::backend(name, g)
+    }
+    fn socp(
+        name: &str,
+        contacts: Vec<Contact>,
+        warm: bool,
+    ) -> Option<Result<Box<Self>, DistributeError>> {
+        sfc_socp::backend(name, contacts, warm).map(|r| r.map(|b| b as Box<dyn Distributor>))
+    }
+}
+
+impl MethodObject for dyn Distributor + Send {
+    const MOVABLE: bool = true;
+    fn polar(p: Polar) -> Box<Self> {
+        Box::new(p)
+    }
+    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
+        sfc_l1lp::backend_send(name, g)
+    }
+    fn socp(
+        name: &str,
+        contacts: Vec<Contact>,
+        warm: bool,
+    ) -> Option<Result<Box<Self>, DistributeError>> {
+        sfc_socp::backend(name, contacts, warm)
+    }
+}
+
+/// `--backend` for the polar method.
+fn polar_has_no_backends(b: &str) -> Failure {
+    input(format!(
+        "--backend: the polar method has no backends (got `{b}`)"
+    ))
+}
+
+/// `--backend` naming no l1lp backend of this build, or HiGHS where the method object must be able
+/// to move between threads (`movable`).
+fn unknown_l1lp_backend(name: &str, movable: bool) -> Failure {
+    let highs_built = sfc_l1lp::BACKENDS.contains(&"highs");
+    let (offered, why) = match (name, highs_built && movable) {
+        ("highs", true) => (
+            "microlp, clarabel".to_string(),
+            " (HiGHS's model cannot move between threads, so it is not offered here)",
+        ),
+        ("highs", false) => (
+            sfc_l1lp::BACKENDS.join(", "),
+            " (HiGHS is behind the cargo feature `highs`: rebuild with --features highs)",
+        ),
+        _ => (sfc_l1lp::BACKENDS.join(", "), ""),
+    };
+    input(format!(
+        "--backend: `{name}` is not compiled in; available: {offered}{why}"
+    ))
+}
+
+/// `--backend` naming no socp backend.
+fn unknown_socp_backend(name: &str) -> Failure {
+    input(format!(
+        "--backend: `{name}` is not a backend of the socp method; available: {}",
+        sfc_socp::BACKENDS.join(", ")
+    ))
+}
+
+impl<D: MethodObject + ?Sized> Solver<D> {
     /// The method `spec` names for `contacts`; every refusal names the flag or field.
-    pub fn new(contacts: &[Contact], spec: &SolveSpec) -> Result<Solver, Failure> {
+    pub fn new(contacts: &[Contact], spec: &SolveSpec) -> Result<Self, Failure> {
         spec.check()?;
         let lin = linearization(spec.j, spec.k)?;
         let g = grasp(contacts, lin)?;
-        let method: Box<dyn Distributor + Send> = match spec.method {
+        let method: Box<D> = match spec.method {
             Method::Polar => {
                 if let Some(b) = &spec.backend {
-                    return Err(input(format!(
-                        "--backend: the polar method has no backends (got `{b}`)"
-                    )));
+                    return Err(polar_has_no_backends(b));
                 }
                 let step4 = if spec.paper_step4 {
                     Step4::Paper
                 } else {
                     Step4::Corrected
                 };
-                Box::new(Polar::new(g).step4(step4).warm_start(spec.warm))
+                D::polar(Polar::new(g).step4(step4).warm_start(spec.warm))
             }
             Method::L1lp => {
                 let name = spec.backend.as_deref().unwrap_or("microlp");
-                match sfc_l1lp::backend(name, g) {
+                match D::l1lp(name, g) {
                     Some(Ok(m)) => m,
                     Some(Err(e)) => return Err(Failure::Internal(format!("l1lp-{name}: {e}"))),
-                    None => {
-                        let known = if name == "highs" {
-                            " (HiGHS is behind the cargo feature `highs`: rebuild with --features highs)"
-                        } else {
-                            ""
-                        };
-                        return Err(input(format!(
-                            "--backend: `{name}` is not compiled in; available: {}{known}",
-                            sfc_l1lp::BACKENDS.join(", ")
-                        )));
-                    }
+                    None => return Err(unknown_l1lp_backend(name, D::MOVABLE)),
                 }
             }
             Method::Socp => {
                 let name = spec.backend.as_deref().unwrap_or(sfc_socp::BACKENDS[0]);
-                match sfc_socp::backend(name, contacts.to_vec(), spec.warm) {
+                match D::socp(name, contacts.to_vec(), spec.warm) {
                     Some(Ok(m)) => m,
                     Some(Err(e)) => return Err(Failure::Internal(format!("socp-{name}: {e}"))),
-                    None => {
-                        return Err(input(format!(
-                            "--backend: `{name}` is not a backend of the socp method; available: {}",
-                            sfc_socp::BACKENDS.join(", ")
-                        )));
-                    }
+                    None => return Err(unknown_socp_backend(name)),
                 }
             }
         };
@@ -223,91 +320,294 @@ impl Solver {
     }
 }
 
-/// `sfc solve`'s document for the scenario file `file`: every point, or with `summary` the counts,
-/// the sum of `s` and the solver's time.
-pub(crate) fn solve(
-    file: &str,
-    stdin: &mut dyn std::io::Read,
+/// What `sfc solve` writes: the whole document (`json`, the default), one object per point
+/// (`jsonl`), a table (`csv`), or only the counts and timing (`--summary`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    /// `{"j", "k", "method", "points": [...]}`.
+    Json,
+    /// One JSON object per line: a point's fields plus `"i"` (and `"t"` where the file has times).
+    Jsonl,
+    /// A header row, then one row per point.
+    Csv,
+    /// The counts, the sum of `s` and the solver's time; nothing per point is kept.
+    Summary,
+}
+
+/// A point as JSON: the fields `sfc solve` has always printed (in the alphabetical order of its
+/// first versions), plus `i` in JSON Lines.
+#[derive(Serialize)]
+struct OptimalRecord<'a> {
+    forces: &'a [ContactForce],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    i: Option<usize>,
+    iterations: u64,
+    pivots: u64,
+    s: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    s_lower: Option<Option<f64>>,
+    status: &'static str,
+    step4_corrections: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    t: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct InfeasibleRecord {
+    /// The point `u` of the polar set that proves it (null where the method found none: README.md,
+    /// "What infeasible promises").
+    certificate: Option<[f64; 6]>,
+    forces: [ContactForce; 0],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    i: Option<usize>,
+    s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    s_lower: Option<Option<f64>>,
+    status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    t: Option<f64>,
+}
+
+/// `sfc solve --summary`.
+#[derive(Serialize)]
+struct SummaryRecord<'a> {
+    gap_max: Option<f64>,
+    infeasible: usize,
+    j: usize,
+    k: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<usize>,
+    method: &'a str,
+    optimal: usize,
+    points: usize,
+    s_sum: f64,
+    time_median_ns: f64,
+    time_total_ns: f64,
+}
+
+fn written(e: std::io::Error) -> Failure {
+    Failure::Internal(format!("stdout: {e}"))
+}
+
+fn json_to<W: Write>(out: &mut W, value: &impl Serialize) -> Result<(), Failure> {
+    serde_json::to_writer(&mut *out, value).map_err(|e| Failure::Internal(format!("stdout: {e}")))
+}
+
+/// The bytes of output formatted before they are written.
+const BLOCK: usize = 1 << 16;
+
+/// Writes one point in JSON (the document's element, or a JSON Lines object with `i`).
+fn point_json(
+    out: &mut Vec<u8>,
+    p: &Point,
+    i: Option<usize>,
+    t: Option<f64>,
+) -> Result<(), Failure> {
+    let gap = p.bracket.map(|b| b.gap.filter(|v| v.is_finite()));
+    let s_lower = p.bracket.map(|b| b.s_lower);
+    match &p.answer {
+        Some(d) => json_to(
+            out,
+            &OptimalRecord {
+                forces: &d.forces,
+                gap,
+                i,
+                iterations: d.counters.iterations,
+                pivots: d.counters.pivots,
+                s: d.s,
+                s_lower,
+                status: "optimal",
+                step4_corrections: d.counters.step4_corrections,
+                t,
+            },
+        ),
+        None => json_to(
+            out,
+            &InfeasibleRecord {
+                certificate: p.certificate.map(|u| u.into()),
+                forces: [],
+                gap,
+                i,
+                s: None,
+                s_lower,
+                status: "infeasible",
+                t,
+            },
+        ),
+    }
+}
+
+/// A CSV number: the JSON text of the number (shortest round trip), empty for none.
+fn csv_number(out: &mut Vec<u8>, x: Option<f64>) -> Result<(), Failure> {
+    match x {
+        Some(v) if v.is_finite() => json_to(out, &v),
+        _ => Ok(()),
+    }
+}
+
+fn csv_header(out: &mut Vec<u8>, contacts: usize, bracket: bool) -> Result<(), Failure> {
+    let mut h = String::from("i,t,status,s,pivots,iterations,step4_corrections");
+    for c in 0..contacts {
+        for q in ["n", "o", "t", "s"] {
+            h.push_str(&format!(",f{c}_{q}"));
+        }
+    }
+    if bracket {
+        h.push_str(",s_lower,gap");
+    }
+    h.push('\n');
+    out.write_all(h.as_bytes()).map_err(written)
+}
+
+fn point_csv(
+    out: &mut Vec<u8>,
+    p: &Point,
+    i: usize,
+    t: Option<f64>,
+    contacts: usize,
+) -> Result<(), Failure> {
+    write!(out, "{i},").map_err(written)?;
+    csv_number(out, t)?;
+    match &p.answer {
+        Some(d) => {
+            out.write_all(b",optimal,").map_err(written)?;
+            csv_number(out, Some(d.s))?;
+            let c = d.counters;
+            write!(
+                out,
+                ",{},{},{}",
+                c.pivots, c.iterations, c.step4_corrections
+            )
+            .map_err(written)?;
+            for f in &d.forces {
+                for x in f {
+                    out.write_all(b",").map_err(written)?;
+                    csv_number(out, Some(*x))?;
+                }
+            }
+        }
+        None => {
+            out.write_all(b",infeasible,,,,").map_err(written)?;
+            for _ in 0..contacts * 4 {
+                out.write_all(b",").map_err(written)?;
+            }
+        }
+    }
+    if let Some(b) = p.bracket {
+        out.write_all(b",").map_err(written)?;
+        csv_number(out, b.s_lower)?;
+        out.write_all(b",").map_err(written)?;
+        csv_number(out, b.gap)?;
+    }
+    out.write_all(b"\n").map_err(written)
+}
+
+/// `sfc solve` on a loaded scenario, written to `out` as it solves: nothing per point is kept
+/// beyond the solver's time (for the summary's median). `line` adds `"line"` to the document or
+/// summary (`sfc batch solve`).
+pub(crate) fn solve_scenario(
+    s: &Scenario,
     spec: &SolveSpec,
-    summary: bool,
-) -> Result<serde_json::Value, Failure> {
-    use serde_json::json;
-    spec.check()?;
-    let s = crate::input::load(file, stdin)?;
-    let mut solver = Solver::new(&s.contacts, spec)?;
-    let mut gap_max: Option<f64> = None;
-    let mut points = Vec::with_capacity(if summary { 0 } else { s.wrenches.len() });
-    let mut times_ns = Vec::with_capacity(s.wrenches.len());
-    let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
-    for (i, w) in s.wrenches.iter().enumerate() {
-        let p = solver.point(i, w)?;
-        times_ns.push(p.time_ns);
-        match &p.answer {
-            Some(d) => {
-                optimal += 1;
-                s_sum += d.s;
+    output: Output,
+    line: Option<usize>,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    let mut solver: Solver = Solver::new(&s.contacts, spec)?;
+    let m = s.contacts.len();
+    let time = |i: usize| s.times.as_ref().map(|t| t[i]);
+    // Points are formatted into this buffer and handed to `out` in blocks: formatting straight
+    // into a `dyn Write` costs a call per number.
+    let mut buf: Vec<u8> = Vec::with_capacity(2 * BLOCK);
+    let mut flush = |buf: &mut Vec<u8>, at_least: usize| -> Result<(), Failure> {
+        if buf.len() >= at_least {
+            out.write_all(buf).map_err(written)?;
+            buf.clear();
+        }
+        Ok(())
+    };
+    match output {
+        Output::Json => {
+            // The keys in the order of the document's first versions: j, k, (line,) method, points.
+            write!(buf, "{{\"j\":{},\"k\":{},", spec.j, spec.k).map_err(written)?;
+            if let Some(l) = line {
+                write!(buf, "\"line\":{l},").map_err(written)?;
             }
-            None => infeasible += 1,
-        }
-        if let Some(g) = p.bracket.and_then(|b| b.gap) {
-            gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
-        }
-        // The summary keeps nothing per point.
-        if summary {
-            continue;
-        }
-        let mut point = match p.answer {
-            Some(d) => json!({
-                "status": "optimal",
-                "s": d.s,
-                "forces": d.forces,
-                "pivots": d.counters.pivots,
-                "iterations": d.counters.iterations,
-                "step4_corrections": d.counters.step4_corrections,
-            }),
-            None => json!({
-                "status": "infeasible",
-                "s": null,
-                "forces": [],
-                "certificate": p.certificate.map(|u| u.iter().copied().collect::<Vec<f64>>()),
-            }),
-        };
-        if let Some(obj) = point.as_object_mut() {
-            if let Some(times) = &s.times {
-                obj.insert("t".to_string(), json!(times[i]));
+            buf.extend_from_slice(b"\"method\":");
+            json_to(&mut buf, &solver.name())?;
+            buf.extend_from_slice(b",\"points\":[");
+            for (i, w) in s.wrenches.iter().enumerate() {
+                if i > 0 {
+                    buf.push(b',');
+                }
+                point_json(&mut buf, &solver.point(i, w)?, None, time(i))?;
+                flush(&mut buf, BLOCK)?;
             }
-            if let Some(b) = p.bracket {
-                obj.insert("s_lower".to_string(), json!(b.s_lower));
-                obj.insert("gap".to_string(), json!(b.gap.filter(|v| v.is_finite())));
-            }
+            buf.extend_from_slice(b"]}\n");
+            flush(&mut buf, 0)
         }
-        points.push(point);
+        Output::Jsonl => {
+            for (i, w) in s.wrenches.iter().enumerate() {
+                point_json(&mut buf, &solver.point(i, w)?, Some(i), time(i))?;
+                buf.push(b'\n');
+                flush(&mut buf, BLOCK)?;
+            }
+            flush(&mut buf, 0)
+        }
+        Output::Csv => {
+            csv_header(&mut buf, m, spec.bracket)?;
+            for (i, w) in s.wrenches.iter().enumerate() {
+                point_csv(&mut buf, &solver.point(i, w)?, i, time(i), m)?;
+                flush(&mut buf, BLOCK)?;
+            }
+            flush(&mut buf, 0)
+        }
+        Output::Summary => {
+            let mut gap_max: Option<f64> = None;
+            let mut times_ns = Vec::with_capacity(s.wrenches.len());
+            let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
+            for (i, w) in s.wrenches.iter().enumerate() {
+                let p = solver.point(i, w)?;
+                times_ns.push(p.time_ns);
+                match &p.answer {
+                    Some(d) => {
+                        optimal += 1;
+                        s_sum += d.s;
+                    }
+                    None => infeasible += 1,
+                }
+                if let Some(g) = p.bracket.and_then(|b| b.gap) {
+                    gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
+                }
+            }
+            let time_total_ns = times_ns.iter().sum::<f64>();
+            let median = if times_ns.is_empty() {
+                0.0
+            } else {
+                let mid = times_ns.len() / 2;
+                *times_ns.select_nth_unstable_by(mid, f64::total_cmp).1
+            };
+            json_to(
+                &mut buf,
+                &SummaryRecord {
+                    gap_max: gap_max.filter(|g| g.is_finite()),
+                    infeasible,
+                    j: spec.j,
+                    k: spec.k,
+                    line,
+                    method: solver.name(),
+                    optimal,
+                    points: s.wrenches.len(),
+                    s_sum,
+                    time_median_ns: median,
+                    time_total_ns,
+                },
+            )?;
+            buf.push(b'\n');
+            flush(&mut buf, 0)
+        }
     }
-    if summary {
-        let mut sorted = times_ns.clone();
-        sorted.sort_by(f64::total_cmp);
-        let median = if sorted.is_empty() {
-            0.0
-        } else {
-            sorted[sorted.len() / 2]
-        };
-        return Ok(json!({
-            "method": solver.name(),
-            "j": spec.j,
-            "k": spec.k,
-            "points": s.wrenches.len(),
-            "optimal": optimal,
-            "infeasible": infeasible,
-            "s_sum": s_sum,
-            "time_total_ns": times_ns.iter().sum::<f64>(),
-            "time_median_ns": median,
-            "gap_max": gap_max.filter(|g| g.is_finite()),
-        }));
-    }
-    Ok(json!({
-        "method": solver.name(),
-        "j": spec.j,
-        "k": spec.k,
-        "points": points,
-    }))
 }

@@ -9,6 +9,8 @@ struct Row {
     args: Vec<String>,
     exit: i32,
     needle: String,
+    /// What stdout holds (the batch table's fifth column); `None`: stdout is empty.
+    stdout: Option<String>,
 }
 
 fn code_span(cell: &str) -> Option<String> {
@@ -26,8 +28,15 @@ fn rows() -> Vec<Row> {
     let mut out = Vec::new();
     for line in text.lines().filter(|l| l.starts_with("| ")) {
         let cells: Vec<&str> = line.trim_matches('|').split(" | ").collect();
-        let [kind, command, exit, needle] = cells[..] else {
-            continue;
+        let (kind, command, exit, needle, stdout) = match cells[..] {
+            [kind, command, exit, needle] => (kind, command, exit, needle, None),
+            [kind, command, exit, needle, stdout] => (kind, command, exit, needle, Some(stdout)),
+            _ => continue,
+        };
+        let stdout = match stdout.map(code_span) {
+            None => None,
+            Some(Some(s)) => Some(s),
+            Some(None) => continue, // the header and the separator
         };
         let (Some(command), Ok(exit), Some(needle)) = (
             code_span(command),
@@ -52,6 +61,7 @@ fn rows() -> Vec<Row> {
             args,
             exit,
             needle,
+            stdout,
         });
     }
     out
@@ -72,7 +82,11 @@ fn every_row_of_the_bad_input_table_holds() {
             (out.status.code() != Some(row.exit)).then(|| format!("exit {:?}", out.status.code())),
             (err.lines().count() != 1).then(|| format!("{} lines on stderr", err.lines().count())),
             (!err.contains(&row.needle)).then(|| format!("stderr lacks `{}`", row.needle)),
-            (!out.stdout.is_empty()).then(|| "stdout not empty".to_string()),
+            match &row.stdout {
+                None => (!out.stdout.is_empty()).then(|| "stdout not empty".to_string()),
+                Some(text) => (!String::from_utf8_lossy(&out.stdout).contains(text.as_str()))
+                    .then(|| format!("stdout lacks `{text}`")),
+            },
             err.contains("panicked").then(|| "panic".to_string()),
         ];
         let problems: Vec<String> = problems.into_iter().flatten().collect();

@@ -369,3 +369,150 @@ fn a_backend_that_is_not_compiled_in_is_a_clear_error() {
         "--backend",
     );
 }
+
+/// `--format jsonl` is the document's points, one per line, with `i` (and `t`); `--format csv` is
+/// the same numbers in columns; both on a trajectory with times and on an infeasible wrench.
+#[test]
+fn jsonl_and_csv_hold_what_the_document_holds() {
+    let flask = flask_file("7");
+    // A weight along z cannot be held by two fingers pressing along x without friction.
+    let opposed = r#"{"contacts": [
+        {"position": [10, 0, 0], "normal": [-1, 0, 0], "model": "frictionless"},
+        {"position": [-10, 0, 0], "normal": [1, 0, 0], "model": "frictionless"}],
+        "wrenches": [[0, 0, -1, 0, 0, 0], [0, 0, 0, 0, 0, 0]]}"#;
+    for (file, extra) in [(flask.as_str(), &["--bracket"][..]), (opposed, &[][..])] {
+        let base = ["solve", "-", "--method", "polar", "--j", "6", "--k", "1"];
+        fn args<'a>(base: &[&'a str], extra: &[&'a str], more: &[&'a str]) -> Vec<&'a str> {
+            [base, extra, more].concat()
+        }
+        let args = |more: &[&'static str]| args(&base, extra, more);
+        let doc = json(&sfc(&args(&[]), Some(file)));
+        let points = doc["points"].as_array().expect("points").clone();
+        let lines = json_ok(sfc(&args(&["--format", "jsonl"]), Some(file)));
+        let lines: Vec<Value> = String::from_utf8_lossy(&lines)
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("each line is JSON"))
+            .collect();
+        assert_eq!(lines.len(), points.len());
+        for (i, (line, point)) in lines.iter().zip(&points).enumerate() {
+            let mut point = point.clone();
+            point["i"] = serde_json::json!(i);
+            assert_eq!(line, &point);
+        }
+        let csv = String::from_utf8(json_ok(sfc(&args(&["--format", "csv"]), Some(file))))
+            .expect("utf-8");
+        let mut rows = csv.lines();
+        let header: Vec<&str> = rows.next().expect("a header").split(',').collect();
+        assert_eq!(
+            header[..7],
+            [
+                "i",
+                "t",
+                "status",
+                "s",
+                "pivots",
+                "iterations",
+                "step4_corrections"
+            ]
+        );
+        let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+        for (row, point) in rows.zip(&points) {
+            let cells: Vec<&str> = row.split(',').collect();
+            assert_eq!(cells.len(), header.len(), "{row}");
+            assert_eq!(
+                cells[col("status")],
+                point["status"].as_str().expect("status")
+            );
+            let num = |c: &str| -> Option<f64> { c.parse().ok() };
+            assert_eq!(num(cells[col("s")]), point["s"].as_f64());
+            assert_eq!(num(cells[col("t")]), point["t"].as_f64());
+            if point["status"] == "optimal" {
+                assert_eq!(num(cells[col("f1_o")]), point["forces"][1][1].as_f64());
+            }
+            if !extra.is_empty() {
+                assert_eq!(num(cells[col("s_lower")]), point["s_lower"].as_f64());
+                assert_eq!(num(cells[col("gap")]), point["gap"].as_f64());
+            }
+        }
+    }
+}
+
+fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sfc-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("written");
+    path
+}
+
+/// Without the measured fields (the clock differs between two runs).
+fn untimed(mut v: Value) -> Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("time_median_ns");
+        o.remove("time_total_ns");
+    }
+    v
+}
+
+/// `sfc batch solve` and `sfc batch closure` answer every line as `sfc solve` and `sfc closure`
+/// answer that grasp alone, plus `"line"`, in order, on 1 and on 2 threads.
+#[test]
+fn batch_equals_one_file_at_a_time() {
+    let mut grasps: Vec<String> = vec![flask_file("5")];
+    let seeds = sfc_scenarios::suite::random_cases(12);
+    for c in seeds {
+        grasps.push(
+            sfc_scenarios::Scenario {
+                name: c.label,
+                contacts: c.contacts,
+                wrenches: c.wrenches,
+                times: None,
+            }
+            .to_json(),
+        );
+    }
+    let compact: Vec<String> = grasps
+        .iter()
+        .map(|g| {
+            let v: Value = serde_json::from_str(g).expect("JSON");
+            v.to_string()
+        })
+        .collect();
+    let db = write_temp("grasps.jsonl", &(compact.join("\n") + "\n"));
+    let db = db.to_str().expect("a path");
+    for threads in ["1", "2"] {
+        for (batch, one) in [
+            (
+                vec![
+                    "batch", "solve", db, "--method", "polar", "--j", "5", "--k", "2",
+                ],
+                vec!["solve", "-", "--method", "polar", "--j", "5", "--k", "2"],
+            ),
+            (
+                vec!["batch", "solve", db, "--method", "socp", "--summary"],
+                vec!["solve", "-", "--method", "socp", "--summary"],
+            ),
+            (
+                vec!["batch", "closure", db, "--j", "4", "--k", "1"],
+                vec!["closure", "-", "--j", "4", "--k", "1"],
+            ),
+        ] {
+            let out = json_ok(sfc(&[&batch[..], &["--threads", threads]].concat(), None));
+            let lines: Vec<Value> = String::from_utf8_lossy(&out)
+                .lines()
+                .map(|l| serde_json::from_str(l).expect("JSON"))
+                .collect();
+            assert_eq!(lines.len(), grasps.len(), "{batch:?}");
+            for (i, (line, grasp)) in lines.iter().zip(&compact).enumerate() {
+                let mut alone = json(&sfc(&one, Some(grasp)));
+                alone["line"] = serde_json::json!(i + 1);
+                assert_eq!(
+                    untimed(line.clone()),
+                    untimed(alone),
+                    "{batch:?} line {}",
+                    i + 1
+                );
+            }
+        }
+    }
+}

@@ -75,3 +75,73 @@ pub trait Distributor {
         None
     }
 }
+
+/// How often [`StartChoice`] tries the way it currently judges the slower.
+pub const EXPLORE: u32 = 16;
+
+/// The choice between a warm start (from the last optimum) and a cold one, by what each has cost:
+/// running means of a method's own work measure (iterations, columns visited), and the slower way
+/// tried every [`EXPLORE`]-th solve, so that a change of regime (a trajectory after unrelated
+/// wrenches, or a grasp where the warm walk wanders) is seen. Deterministic: the same wrenches in
+/// the same order make the same choices.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StartChoice {
+    cold_mean: Option<f64>,
+    warm_mean: Option<f64>,
+    since_other: u32,
+}
+
+impl StartChoice {
+    /// Whether the next solve starts warm, where a warm start is `possible` at all.
+    pub fn warm(&mut self, possible: bool) -> bool {
+        if !possible {
+            return false;
+        }
+        let better = match (self.warm_mean, self.cold_mean) {
+            (Some(w), Some(c)) => w <= c,
+            (None, _) => true,
+            (Some(_), None) => false,
+        };
+        self.since_other += 1;
+        if self.since_other >= EXPLORE {
+            self.since_other = 0;
+            return !better;
+        }
+        better
+    }
+
+    /// Records what a finished solve cost, started warm or not.
+    pub fn record(&mut self, warm: bool, cost: f64) {
+        let mean = if warm {
+            &mut self.warm_mean
+        } else {
+            &mut self.cold_mean
+        };
+        *mean = Some(mean.map_or(cost, |m| 0.8 * m + 0.2 * cost));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cheaper_start_is_kept_and_the_other_tried_now_and_then() {
+        let mut c = StartChoice::default();
+        assert!(!c.warm(false));
+        // Nothing measured: warm first, then cold until cold is measured.
+        assert!(c.warm(true));
+        c.record(true, 10.0);
+        assert!(!c.warm(true));
+        c.record(false, 4.0);
+        // Cold is the cheaper now; warm again only on the EXPLORE-th solve.
+        let warm_solves = (0..2 * EXPLORE).filter(|_| c.warm(true)).count();
+        assert_eq!(warm_solves, 2);
+        // Warm solves that become cheap win back the choice once their mean passes cold's
+        // (10, 8.2, 6.76, 5.6, 4.7, 3.96).
+        for _ in 0..5 {
+            c.record(true, 1.0);
+        }
+        assert!(c.warm(true));
+    }
+}

@@ -39,7 +39,9 @@ pub use certificate::{
     linearized_certificate, support_dual, wrench_size,
 };
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
-pub use distribution::{Counters, DistributeError, Distribution, Distributor, Wrench};
+pub use distribution::{
+    Counters, DistributeError, Distribution, Distributor, EXPLORE, StartChoice, Wrench,
+};
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};
 pub use linearization::{

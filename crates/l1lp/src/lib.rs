@@ -52,7 +52,17 @@ pub const BACKENDS: &[&str] = &[
 
 /// The l1lp method on the backend `name` (`microlp`, `clarabel`, `highs`); `None` if no such
 /// backend is compiled in.
-pub fn backend(
+pub fn backend(name: &str, grasp: Grasp) -> Option<Result<Box<dyn Distributor>, DistributeError>> {
+    match name {
+        #[cfg(feature = "highs")]
+        "highs" => Some(Highs::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor>)),
+        _ => backend_send(name, grasp).map(|r| r.map(|b| b as Box<dyn Distributor>)),
+    }
+}
+
+/// [`backend`] for the backends whose method objects may move between threads (`microlp`,
+/// `clarabel`; HiGHS's model is a C object that may not); `None` for another name.
+pub fn backend_send(
     name: &str,
     grasp: Grasp,
 ) -> Option<Result<Box<dyn Distributor + Send>, DistributeError>> {
@@ -61,8 +71,6 @@ pub fn backend(
         "clarabel" => {
             Some(Clarabel::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>))
         }
-        #[cfg(feature = "highs")]
-        "highs" => Some(Highs::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>)),
         _ => None,
     }
 }

@@ -285,6 +285,9 @@ pub struct PolarLp {
     pivots_buf: Vec<f64>,
     pivots: u64,
     passes: u64,
+    /// Columns visited by the passes of the last solve (the cost a warm and a cold start are
+    /// compared by).
+    work: u64,
     fallbacks: u64,
     /// Whether the last [`PolarLp::primal_cold`] ended phase 1 with the artificials carrying `c`.
     phase1_infeasible: bool,
@@ -348,6 +351,7 @@ impl PolarLp {
             pivots_buf: Vec::new(),
             pivots: 0,
             passes: 0,
+            work: 0,
             fallbacks: 0,
             phase1_infeasible: false,
             starts: Vec::new(),
@@ -462,6 +466,12 @@ impl PolarLp {
         self.passes
     }
 
+    /// Columns visited by the passes of the last solve (a full pass visits every column, a pricing
+    /// pass one segment).
+    pub fn work(&self) -> u64 {
+        self.work
+    }
+
     /// Cold solves so far that the primal simplex handed to the walk from `u = 0`.
     pub fn fallbacks(&self) -> u64 {
         self.fallbacks
@@ -498,6 +508,7 @@ impl PolarLp {
         let cnorm = norm(&c);
         self.pivots = 0;
         self.passes = 0;
+        self.work = 0;
         if self.k == 0 && cnorm > 0.0 && !self.starts.is_empty() {
             self.load_start(&c);
         }
@@ -623,6 +634,13 @@ impl PolarLp {
                 return Err(LpError::PivotLimit(self.settings.max_pivots));
             }
             let bland = degenerate >= self.settings.bland_after;
+            if bland {
+                // Bland's rule enters the lowest-index improving column of all of W: the sweep
+                // starts at the first segment (from wherever partial pricing had got to, a cycle
+                // of degenerate pivots survived: the suite's seed 3 at J = 256, K = 32).
+                segment = 0;
+                cand.clear();
+            }
             // v = B^-T c_B: phase 1 costs 1 on artificials, phase 2 costs 1 on real columns.
             let cost = |idx: usize| -> f64 {
                 match (phase, idx >= ARTIFICIAL) {
@@ -661,6 +679,7 @@ impl PolarLp {
                 let hi = (lo + seg_len).min(n);
                 price_pass(&self.rows, &v, &mut self.steps, lo..hi);
                 self.passes += 1;
+                self.work += (hi - lo) as u64;
                 segment = (segment + 1) % segments;
                 cand.clear();
                 let mut worst = threshold;
@@ -725,6 +744,7 @@ impl PolarLp {
                     let rho = self.binv[i];
                     price_pass(&self.rows, &rho, &mut self.steps, 0..n);
                     self.passes += 1;
+                    self.work += n as u64;
                     let best = self
                         .steps
                         .iter()
@@ -944,6 +964,7 @@ impl PolarLp {
         self.steps.resize(n, 0.0);
         self.pivots_buf.resize(n, 0.0);
         self.passes += 1;
+        self.work += n as u64;
         let tmax = ratio_pass(
             &self.rows,
             d,

@@ -2,7 +2,7 @@
 
 use crate::lp::{LpError, Outcome, PolarLp, Settings, SettingsError, V6};
 
-use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, StartChoice, Wrench};
 
 /// What Step 4 does when more than the active set lies on `H`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -38,6 +38,9 @@ pub struct Polar {
     condition: f64,
     /// The certificate of the last wrench found infeasible (see [`Distributor::certificate`]).
     certificate: Option<Wrench>,
+    /// On a large grasp, warm or cold by the columns each has visited (see
+    /// [`Polar::warm_start`]).
+    start: StartChoice,
 }
 
 impl Polar {
@@ -71,6 +74,7 @@ impl Polar {
             space: (space.rank() < 6).then_some(space),
             condition: 1.0,
             certificate: None,
+            start: StartChoice::default(),
             grasp,
             lp,
             step4: Step4::Corrected,
@@ -91,7 +95,13 @@ impl Polar {
     }
 
     /// Turns the warm start on (default) or off: off, every solve starts at `u = 0` and runs
-    /// phase 1, as the paper's algorithm does for every point.
+    /// phase 1, as the paper's algorithm does for every point. On, a small grasp (below
+    /// [`crate::lp::PRIMAL_COLD_MIN`] primitive wrenches) always continues from the last vertex; on a
+    /// large one the warm walk runs a ratio test over every column per pivot and, far from the
+    /// last vertex, loses to the cold primal simplex (measured: the scaling family at `l` near
+    /// 2000 and more, `reports/scaling.csv`), so the method keeps the mean columns visited by
+    /// warm and by cold solves and starts warm only while warm is the cheaper
+    /// ([`StartChoice`]; the other way is tried every 16th solve).
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self
@@ -390,7 +400,9 @@ impl Distributor for Polar {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
-        if !self.warm {
+        let large = self.lp.len() >= crate::lp::PRIMAL_COLD_MIN;
+        let warm = self.warm && (!large || self.start.warm(self.lp.active_len() == 6));
+        if !warm {
             self.lp.reset();
         }
         self.certificate = None;
@@ -420,6 +432,9 @@ impl Distributor for Polar {
             },
             LpError::Dependent => self.failed(e.to_string()),
         })?;
+        if large && self.warm {
+            self.start.record(warm, self.lp.work() as f64);
+        }
         // Optimality check on Step 3's pass: u_b must lie in Q* (22). A walk that ends outside
         // it, or reports "unbounded", may have passed a constraint whose pivot was below its
         // tolerance (columns over many decades); the primal simplex, which prices every

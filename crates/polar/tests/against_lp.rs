@@ -114,3 +114,25 @@ fn large_grasps_take_the_primal_cold_path_and_still_agree() {
     }
     assert!(checked >= 20, "{checked}");
 }
+
+/// The primal simplex of large cold solves cycled through degenerate pivots on an axis moment
+/// (the random suite's seed 3, four soft-elliptic fingers, at J = 256, K = 32: 64 520 columns)
+/// until the pivot limit: its Bland mode entered the first improving column of whatever segment
+/// partial pricing stood at, not the lowest index of all. Every wrench of that grasp, warm and
+/// cold, against the reference.
+#[test]
+fn the_primal_cold_path_does_not_cycle_on_a_degenerate_axis_moment() {
+    let cases = suite::random_cases(4);
+    let case = cases
+        .iter()
+        .find(|c| c.label.starts_with("seed 3 "))
+        .expect("seed 3 is in the suite");
+    let g = Grasp::new(
+        case.contacts.clone(),
+        Linearization::new(256, 32).expect("valid (J, K)"),
+    )
+    .expect("valid grasp");
+    assert!(g.len() >= sfc_polar::lp::PRIMAL_COLD_MIN);
+    let (ok, _) = check(&case.label, &g, &case.wrenches);
+    assert!(ok >= 15, "{ok}");
+}

@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use sfc_cli::{Failure, Method, SolveSpec, Solver};
+use sfc_cli::{Failure, Method, SendSolver, SolveSpec};
 use sfc_core::{Contact, Wrench};
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -60,7 +60,7 @@ struct PyGrasp {
     contacts: Vec<Contact>,
     /// Idle method objects by what built them; a solve takes one (or builds one) and gives it back,
     /// so two threads can solve on one grasp at once.
-    pool: Mutex<HashMap<SolveSpec, Vec<Solver>>>,
+    pool: Mutex<HashMap<SolveSpec, Vec<SendSolver>>>,
 }
 
 /// What one solve produced, before it becomes numpy arrays.
@@ -78,7 +78,7 @@ struct Answers {
 }
 
 impl PyGrasp {
-    fn take(&self, spec: &SolveSpec) -> Result<Solver, Failure> {
+    fn take(&self, spec: &SolveSpec) -> Result<SendSolver, Failure> {
         let idle = self
             .pool
             .lock()
@@ -87,11 +87,11 @@ impl PyGrasp {
             .and_then(Vec::pop);
         match idle {
             Some(s) => Ok(s),
-            None => Solver::new(&self.contacts, spec),
+            None => SendSolver::new(&self.contacts, spec),
         }
     }
 
-    fn give_back(&self, spec: SolveSpec, solver: Solver) {
+    fn give_back(&self, spec: SolveSpec, solver: SendSolver) {
         if let Ok(mut pool) = self.pool.lock() {
             pool.entry(spec).or_default().push(solver);
         }

@@ -90,6 +90,54 @@ struct ScenarioFile {
     times: Option<Vec<f64>>,
 }
 
+/// The file's fields: read fast (see [`crate::numbers`]) where the file is plain, else the
+/// reference way (serde with the path tracked), whose error names the field.
+fn read(text: &str) -> Result<ScenarioFile, ScenarioError> {
+    if let Some(file) = read_fast(text) {
+        return Ok(file);
+    }
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Format {
+        path: e.path().to_string(),
+        message: e.inner().to_string(),
+    })
+}
+
+/// The fast reading: every member known and given once, `contacts` and `wrenches` present.
+fn read_fast(text: &str) -> Option<ScenarioFile> {
+    let (mut name, mut contacts, mut wrenches, mut times) = (None, None, None, None);
+    for (key, value) in crate::numbers::members(text)? {
+        let fresh = match key {
+            "name" => name
+                .replace(serde_json::from_str::<String>(value).ok()?)
+                .is_none(),
+            "contacts" => contacts
+                .replace(serde_json::from_str::<Vec<ContactFile>>(value).ok()?)
+                .is_none(),
+            "wrenches" => wrenches
+                .replace(crate::numbers::rows::<6>(value)?)
+                .is_none(),
+            "times" => {
+                let t = match value {
+                    "null" => None,
+                    v => Some(crate::numbers::list(v)?),
+                };
+                times.replace(t).is_none()
+            }
+            _ => false,
+        };
+        if !fresh {
+            return None;
+        }
+    }
+    Some(ScenarioFile {
+        name: name.unwrap_or_default(),
+        contacts: contacts?,
+        wrenches: wrenches?,
+        times: times.flatten(),
+    })
+}
+
 fn field_of(e: &CoreError) -> &'static str {
     match e {
         CoreError::NonFinite { field, .. }
@@ -167,27 +215,7 @@ impl Scenario {
     /// Parses and validates a scenario file. Unknown fields are errors; every error names the
     /// field, with the contact or wrench index.
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
-        // The plain parse is the fast one; only a refused file is parsed again with the path
-        // tracked (serde_path_to_error costs about as much as the parse), to name the field.
-        let file: ScenarioFile = match serde_json::from_str(text) {
-            Ok(file) => file,
-            Err(_) => {
-                let de = &mut serde_json::Deserializer::from_str(text);
-                let e = match serde_path_to_error::deserialize::<_, ScenarioFile>(de) {
-                    Err(e) => e,
-                    Ok(_) => {
-                        return Err(ScenarioError::invalid(
-                            ".",
-                            "refused by the parser, accepted on the second reading",
-                        ));
-                    }
-                };
-                return Err(ScenarioError::Format {
-                    path: e.path().to_string(),
-                    message: e.inner().to_string(),
-                });
-            }
-        };
+        let file = read(text)?;
         if file.contacts.is_empty() {
             return Err(ScenarioError::invalid(
                 "contacts",
@@ -281,6 +309,91 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reference reading alone.
+    fn reference(text: &str) -> Option<ScenarioFile> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).ok()
+    }
+
+    fn same(a: &ScenarioFile, b: &ScenarioFile) -> bool {
+        let bits =
+            |w: &[[f64; 6]]| -> Vec<u64> { w.iter().flatten().map(|x| x.to_bits()).collect() };
+        a.name == b.name
+            && format!("{:?}", a.contacts) == format!("{:?}", b.contacts)
+            && bits(&a.wrenches) == bits(&b.wrenches)
+            && a.times
+                .as_ref()
+                .map(|t| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                == b.times
+                    .as_ref()
+                    .map(|t| t.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+    }
+
+    /// Bit for bit: both readings round correctly (serde_json with `float_roundtrip`).
+    #[test]
+    fn the_fast_reading_equals_the_reference_on_every_suite_file() {
+        let mut files: Vec<String> = crate::suite::random_cases(30)
+            .into_iter()
+            .chain(crate::suite::flask_cases())
+            .map(|c| {
+                Scenario {
+                    name: c.label,
+                    contacts: c.contacts,
+                    wrenches: c.wrenches,
+                    times: Some(vec![0.5; 0]).filter(|_| false),
+                }
+                .to_json()
+            })
+            .collect();
+        files.push(GOOD.to_string());
+        files.push(GOOD.replace('\n', " "));
+        files.push(
+            crate::flask::scenario(20_000, Model::SoftLinear { mu: 0.2, mu_s: 0.4 })
+                .map(|s| s.to_json())
+                .unwrap_or_default(),
+        );
+        for text in &files {
+            let (fast, slow) = (read_fast(text), reference(text));
+            match (fast, slow) {
+                (Some(fast), Some(slow)) => assert!(same(&fast, &slow)),
+                _ => panic!("a plain file refused by one reading"),
+            }
+        }
+    }
+
+    #[test]
+    fn what_the_fast_reading_refuses_the_reference_names() {
+        for (text, path) in [
+            (
+                GOOD.replace("\"times\": [0.0]", "\"times\": [0.0], \"times\": [1.0]"),
+                ".",
+            ),
+            (
+                GOOD.replace("[[-0.3185, 0,", "[[-0.3185, \"0\","),
+                "wrenches[0][1]",
+            ),
+            (GOOD.replace("[[-0.3185, 0,", "[[-0.3185,"), "wrenches[0]"),
+            (GOOD.replace("\"times\"", "\"timez\""), "timez"),
+            (
+                GOOD.replace("[[-0.3185, 0,", "[[-0.3185, 1e999,"),
+                "wrenches[0][1]",
+            ),
+            (
+                GOOD.replace(
+                    "\"wrenches\": [[-0.3185, 0, 0.9328, 0, 0.2884, 0]],",
+                    "\"wrenches\": null,",
+                ),
+                "wrenches",
+            ),
+        ] {
+            assert!(read_fast(&text).is_none(), "{text}");
+            match Scenario::from_json(&text) {
+                Err(e) => assert!(e.path().starts_with(path), "{path}: {e}"),
+                Ok(_) => panic!("accepted: {text}"),
+            }
+        }
+    }
 
     const GOOD: &str = r#"{
       "name": "two",

@@ -25,6 +25,7 @@ mod file;
 pub mod flask;
 pub mod generate;
 pub mod hard;
+mod numbers;
 pub mod scaling;
 pub mod suite;
 

@@ -76,7 +76,7 @@ use block::Block;
 use cone::dot6;
 use sfc_core::{
     Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, MAX_AMPLIFICATION,
-    Model, Wrench,
+    Model, StartChoice, Wrench,
 };
 
 /// A 6-vector: a scaled wrench or a point of `u`-space.
@@ -84,9 +84,6 @@ pub(crate) type V6 = [f64; 6];
 
 /// How far back into the interior a warm start pulls the last optimum.
 const WARM_THETA: f64 = 0.9;
-
-/// Every this many solves, the start that has been the slower is tried again.
-pub const EXPLORE: u32 = 16;
 
 /// The relative duality gap at which a solve stops: `s - c^T u <= GAP_TOL * s`.
 pub const GAP_TOL: f64 = 1e-9;
@@ -301,11 +298,8 @@ pub struct Native {
     warm: bool,
     /// Whether the blocks hold an optimum to start from.
     warm_ready: bool,
-    /// Running means of the iterations of cold and of warm solves (`None` until measured), and
-    /// the solves since the slower way was last tried.
-    cold_mean: Option<f64>,
-    warm_mean: Option<f64>,
-    since_other: u32,
+    /// Warm or cold, by the mean iterations of each.
+    start: StartChoice,
     /// The last infeasible wrench's certificate, in the original units.
     certificate: Option<Wrench>,
 }
@@ -382,9 +376,7 @@ impl Native {
             bounds: None,
             warm: true,
             warm_ready: false,
-            cold_mean: None,
-            warm_mean: None,
-            since_other: 0,
+            start: StartChoice::default(),
             certificate: None,
         }
     }
@@ -414,23 +406,9 @@ impl Native {
     }
 
     /// Whether this solve starts warm: when allowed and possible, while warm solves have been
-    /// the cheaper; the other way every `EXPLORE`-th solve, so that a change of regime (a
-    /// trajectory after unrelated wrenches, or back) is seen.
+    /// the cheaper ([`StartChoice`]).
     fn choose_warm(&mut self) -> bool {
-        if !(self.warm && self.warm_ready) {
-            return false;
-        }
-        let better = match (self.warm_mean, self.cold_mean) {
-            (Some(w), Some(c)) => w <= c,
-            (None, _) => true,
-            (Some(_), None) => false,
-        };
-        self.since_other += 1;
-        if self.since_other >= EXPLORE {
-            self.since_other = 0;
-            return !better;
-        }
-        better
+        self.start.warm(self.warm && self.warm_ready)
     }
 
     /// A point `y` of the iteration in the wrench's dual units: `D x`, `x` the point of the
@@ -553,13 +531,7 @@ impl Distributor for Native {
         }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
         if self.warm_ready {
-            let mean = if warm.is_some() {
-                &mut self.warm_mean
-            } else {
-                &mut self.cold_mean
-            };
-            let it = f64::from(iterations);
-            *mean = Some(mean.map_or(it, |m| 0.8 * m + 0.2 * it));
+            self.start.record(warm.is_some(), f64::from(iterations));
         }
         match end? {
             End::Optimal { lower } => {
