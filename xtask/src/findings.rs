@@ -292,6 +292,7 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
             }
         );
     }
+    o.push_str(&warm_against_cold(study));
     o.push('\n');
 
     // 3. Step 4.
@@ -583,5 +584,64 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
          - `primitive_wrenches` is the median ml over a set's grasps (random families mix m = 3..20).\n\
          - MuJoCo's pyramidal cone for condim = 4 has the edges of J = 4, K = 1 (`label = mujoco-condim4`); GraspIt!'s soft contact uses rings of 1, 5, 8, 5, 1 directions at 90, 45, 0, -45, -90 degrees on the ellipsoid (`label = graspit`, `j = 8, k = 2`, 20 edges).\n"
     );
+    o
+}
+
+/// The warm start against the cold one along the `l` series: where it wins, and where the method
+/// falls back to the cold start (large grasps, `Polar::warm_start`).
+fn warm_against_cold(study: &Study) -> String {
+    let time = |method: &str, l: usize| {
+        study
+            .scaling
+            .iter()
+            .find(|r| r.method == method && r.series == "l" && r.l == l)
+            .and_then(|r| r.time_median_ns)
+    };
+    let mut ls: Vec<usize> = study
+        .scaling
+        .iter()
+        .filter(|r| r.series == "l" && r.method == "polar")
+        .map(|r| r.l)
+        .collect();
+    ls.sort_unstable();
+    let ratios: Vec<(usize, f64)> = ls
+        .iter()
+        .filter_map(|&l| Some((l, time("polar-warm", l)? / time("polar", l)?)))
+        .collect();
+    let (Some(first), Some(last)) = (ratios.first(), ratios.last()) else {
+        return String::new();
+    };
+    // From where on the warm start no longer saves a tenth.
+    let from = ratios
+        .iter()
+        .rposition(|(_, r)| *r < 0.9)
+        .and_then(|i| ratios.get(i + 1))
+        .map(|(l, _)| *l);
+    let mut o = format!(
+        "\npolar-warm against polar (cold) along the l series (m = 8): warm takes {:.2} of cold's time at l = {}",
+        first.1, first.0
+    );
+    match from {
+        Some(l) => {
+            let tail: Vec<String> = ratios
+                .iter()
+                .filter(|(x, _)| *x >= l)
+                .map(|(x, r)| format!("{r:.2} at l = {x}"))
+                .collect();
+            let _ = write!(
+                o,
+                ", and from l = {l} on it is cold's ({}). On a large grasp a warm walk runs a ratio \
+                 test over every column per pivot, and far from the last vertex it loses to the \
+                 cold primal simplex; the method keeps the mean columns visited by warm and by cold \
+                 solves and starts warm only while warm is the cheaper (`Polar::warm_start`), so \
+                 there its cost is the cold start's. Its slope over the whole series is the steeper \
+                 because its gain is at small l.\n",
+                tail.join(", ")
+            );
+        }
+        None => {
+            let _ = writeln!(o, " and {:.2} at l = {}.", last.1, last.0);
+        }
+    }
     o
 }

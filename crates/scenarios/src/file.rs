@@ -103,38 +103,44 @@ fn read(text: &str) -> Result<ScenarioFile, ScenarioError> {
     })
 }
 
-/// The fast reading: every member known and given once, `contacts` and `wrenches` present.
+/// The fast reading: every member known and given once, `contacts` and `wrenches` present. The
+/// two number arrays are read at once (and a long `wrenches` in two halves besides).
 fn read_fast(text: &str) -> Option<ScenarioFile> {
-    let (mut name, mut contacts, mut wrenches, mut times) = (None, None, None, None);
-    for (key, value) in crate::numbers::members(text)? {
-        let fresh = match key {
-            "name" => name
-                .replace(serde_json::from_str::<String>(value).ok()?)
-                .is_none(),
-            "contacts" => contacts
-                .replace(serde_json::from_str::<Vec<ContactFile>>(value).ok()?)
-                .is_none(),
-            "wrenches" => wrenches
-                .replace(crate::numbers::rows::<6>(value)?)
-                .is_none(),
-            "times" => {
-                let t = match value {
-                    "null" => None,
-                    v => Some(crate::numbers::list(v)?),
-                };
-                times.replace(t).is_none()
-            }
-            _ => false,
-        };
-        if !fresh {
-            return None;
-        }
+    let members = crate::numbers::members(text)?;
+    let known = ["name", "contacts", "wrenches", "times"];
+    if members.iter().any(|(k, _)| !known.contains(k))
+        || known
+            .iter()
+            .any(|k| members.iter().filter(|(m, _)| m == k).count() > 1)
+    {
+        return None;
     }
+    let value = |key: &str| members.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
+    let name = match value("name") {
+        Some(v) => serde_json::from_str::<String>(v).ok()?,
+        None => String::new(),
+    };
+    let contacts = serde_json::from_str::<Vec<ContactFile>>(value("contacts")?).ok()?;
+    let times = || match value("times") {
+        None | Some("null") => Some(None),
+        Some(v) => crate::numbers::list(v).map(Some),
+    };
+    let wrenches = || value("wrenches").and_then(crate::numbers::rows::<6>);
+    // A thread costs tens of microseconds: only for a long trajectory (a grasp database's lines
+    // are read one after another, in parallel over lines).
+    let (wrenches, times) = if value("times").is_some_and(|t| t.len() > 1 << 16) {
+        std::thread::scope(|s| {
+            let t = s.spawn(times);
+            (wrenches(), t.join().ok().flatten())
+        })
+    } else {
+        (wrenches(), times())
+    };
     Some(ScenarioFile {
-        name: name.unwrap_or_default(),
-        contacts: contacts?,
+        name,
+        contacts,
         wrenches: wrenches?,
-        times: times.flatten(),
+        times: times?,
     })
 }
 
