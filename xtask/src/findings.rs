@@ -628,14 +628,14 @@ fn warm_against_cold(study: &Study) -> String {
                 .filter(|(x, _)| *x >= l)
                 .map(|(x, r)| format!("{r:.2} at l = {x}"))
                 .collect();
-            let _ = write!(
+            let _ = writeln!(
                 o,
                 ", and from l = {l} on it is cold's ({}). On a large grasp a warm walk runs a ratio \
                  test over every column per pivot, and far from the last vertex it loses to the \
                  cold primal simplex; the method keeps the mean columns visited by warm and by cold \
                  solves and starts warm only while warm is the cheaper (`Polar::warm_start`), so \
                  there its cost is the cold start's. Its slope over the whole series is the steeper \
-                 because its gain is at small l.\n",
+                 because its gain is at small l.",
                 tail.join(", ")
             );
         }
