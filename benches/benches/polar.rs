@@ -7,7 +7,7 @@ use sfc_polar::Polar;
 
 fn flask(c: &mut Criterion) {
     let (g, wrenches) = paper_flask();
-    // The expected answer: the digest's check value at t = 0 (and verify() on every point,
+    // The expected answer: docs/equations.md's check value at t = 0 (and verify() on every point,
     // in bench_checked, for every variant).
     let s0 = Polar::new(g.clone())
         .distribute(&wrenches[0])

@@ -5,7 +5,22 @@
 //!
 //! The whole command line is [`run`]: arguments and standard input in, exit status and the two
 //! output streams out, with no process-global state, so that the binary, the tests and the fuzz
-//! target all go through the same code.
+//! target all go through the same code. docs/cli.md documents every subcommand.
+//!
+//! ```
+//! let flask = sfc_cli::run(["sfc", "scenario", "flask", "--points", "3"], &mut std::io::empty());
+//! assert_eq!(flask.code, 0);
+//! let out = sfc_cli::run(
+//!     ["sfc", "solve", "-", "--method", "polar", "--j", "10", "--k", "1", "--summary"],
+//!     &mut flask.stdout.as_bytes(),
+//! );
+//! assert_eq!(out.code, 0);
+//! assert!(out.stdout.contains("\"optimal\":3"));
+//! // A bad flag: exit status 2 and one line naming it.
+//! let bad = sfc_cli::run(["sfc", "solve", "-", "--method", "polar", "--j", "2"], &mut flask.stdout.as_bytes());
+//! assert_eq!(bad.code, 2);
+//! assert!(bad.stderr.starts_with("error: --j"));
+//! ```
 
 mod batch;
 mod closure;
@@ -339,7 +354,7 @@ fn clap_error(e: &clap::Error) -> Outcome {
         return Outcome {
             code: 2,
             stdout: String::new(),
-            stderr: "error: a subcommand is required: inspect, closure, solve, recommend or scenario (see `sfc --help`)\n".to_string(),
+            stderr: "error: a subcommand is required: inspect, closure, solve, recommend, batch or scenario (see `sfc --help`)\n".to_string(),
         };
     }
     // The message is the first paragraph (a missing argument's name is on the lines after the

@@ -5,7 +5,7 @@ use sfc_polar::Polar;
 use sfc_scenarios::flask;
 
 #[test]
-fn least_s_at_t0_is_the_digest_value() {
+fn least_s_at_t0_is_the_check_value_of_docs_equations() {
     let s = flask::scenario(301, Model::soft_linear(0.2, 0.4).expect("valid")).expect("valid");
     let g = Grasp::new(
         s.contacts.clone(),

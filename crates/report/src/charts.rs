@@ -62,6 +62,74 @@ fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .draw()
 }
 
+/// A pixel rectangle `(left, top, right, bottom)`.
+type Rect = (i32, i32, i32, i32);
+
+/// A generous estimate of a label's size in pixels at `px` (the font's glyphs are narrower than
+/// 0.56 em on average; a label is never drawn where a wider one would not fit).
+fn text_size(text: &str, px: u32) -> (i32, i32) {
+    let px = px as i32;
+    (text.chars().count() as i32 * px * 56 / 100, px + 4)
+}
+
+/// Where plotters draws an upper-right legend of `entries` lines of at most `longest` characters
+/// in the plotting area `xs` x `ys`, enlarged a little.
+fn legend_box(
+    xs: &std::ops::Range<i32>,
+    ys: &std::ops::Range<i32>,
+    entries: usize,
+    longest: usize,
+    px: u32,
+) -> Rect {
+    let (w, _) = text_size(&"x".repeat(longest), px);
+    let h = entries as i32 * (px as i32 + 6) + 20;
+    (xs.end - w - 60, ys.start, xs.end, ys.start + h)
+}
+
+fn overlaps(a: &Rect, b: &Rect) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// The offset from `at` of a label of `size` that overlaps nothing `taken` and stays inside the
+/// plotting area: right of the marker, above or below it, then left, then further out. The
+/// label's box joins `taken`.
+fn place_label(
+    at: (i32, i32),
+    size: (i32, i32),
+    taken: &mut Vec<Rect>,
+    area: (&std::ops::Range<i32>, &std::ops::Range<i32>),
+) -> (i32, i32) {
+    let (w, h) = size;
+    let mut candidates = Vec::new();
+    for step in 0..6 {
+        let lift = step * (h + 2);
+        for (dx, dy) in [
+            (9, -h / 2 - lift),
+            (9, -h / 2 + lift),
+            (-w - 9, -h / 2 - lift),
+            (-w - 9, -h / 2 + lift),
+        ] {
+            candidates.push((dx, dy));
+        }
+    }
+    let inside = |r: &Rect| {
+        r.0 >= area.0.start && r.2 <= area.0.end && r.1 >= area.1.start && r.3 <= area.1.end
+    };
+    let boxed = |(dx, dy): (i32, i32)| (at.0 + dx, at.1 + dy, at.0 + dx + w, at.1 + dy + h);
+    let chosen = candidates
+        .iter()
+        .copied()
+        .find(|c| {
+            let r = boxed(*c);
+            inside(&r) && !taken.iter().any(|t| overlaps(t, &r))
+        })
+        .unwrap_or((9, -h / 2));
+    taken.push(boxed(chosen));
+    // The marker itself is not to be covered by a later label.
+    taken.push((at.0 - 8, at.1 - 8, at.0 + 8, at.1 + 8));
+    chosen
+}
+
 /// Colours that stay apart in print (the Tableau 10 set).
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -496,7 +564,15 @@ impl Chart for AccuracyVsCost<'_> {
                     .label(format!("{model}: Pareto front"))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
-            // The named rows of popular tools.
+            // The named rows of popular tools: each label placed where it overlaps no other
+            // label and not the legend (upper right of the left panel).
+            let (xs, ys) = chart.plotting_area().get_pixel_range();
+            let mut taken: Vec<Rect> = Vec::new();
+            if pi == 0 {
+                let entries = 3 * 2 + exact.len();
+                let longest = "soft-elliptic: exact answer's time (native SOCP)".len();
+                taken.push(legend_box(&xs, &ys, entries, longest, 14));
+            }
             for r in rows.iter().filter(|r| !r.label.is_empty()) {
                 let (Some(x), Some(y)) = (cost(r), r.excess_p95) else {
                     continue;
@@ -509,15 +585,11 @@ impl Chart for AccuracyVsCost<'_> {
                     "graspit" => "GraspIt! ellipsoid (20 edges)".to_string(),
                     other => other.to_string(),
                 };
-                // Labels of cells that fall together are stacked, not overprinted.
-                let dy = match r.model.as_str() {
-                    "point" => -18,
-                    "soft-linear" => 4,
-                    _ => -36,
-                };
+                let at = chart.backend_coord(&(x, y));
+                let (dx, dy) = place_label(at, text_size(&name, 14), &mut taken, (&xs, &ys));
                 chart.draw_series([EmptyElement::at((x, y))
                     + Cross::new((0, 0), 7, BLACK.stroke_width(2))
-                    + Text::new(name, (8, dy), (FONT, 14).into_font().color(&BLACK))])?;
+                    + Text::new(name, (dx, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
                 for (model, t) in &exact {

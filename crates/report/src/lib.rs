@@ -1,6 +1,20 @@
 //! `sfc-report`: the study's rows as CSV files and charts (SVG and PNG). The only crate that
 //! draws. Text is rasterized with the pure-Rust `ab_glyph` from a font committed beside this
 //! crate (`fonts/DejaVuSans.ttf`), so no system font is needed.
+//!
+//! The CSV files of a study, with their fixed columns first (here of an empty study, which still
+//! writes every header):
+//!
+//! ```
+//! let dir = std::env::temp_dir().join(format!("sfc-report-doctest-{}", std::process::id()));
+//! std::fs::create_dir_all(&dir)?;
+//! let files = sfc_report::write_csv(&sfc_study::Study::default(), &dir)?;
+//! let sweep = std::fs::read_to_string(dir.join("sweep.csv"))?;
+//! assert!(sweep.starts_with("scenario,model,j,k,edges_per_contact,primitive_wrenches,method,"));
+//! assert!(files.len() >= 4);
+//! # std::fs::remove_dir_all(&dir)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod charts;
 pub mod csv;

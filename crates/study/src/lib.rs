@@ -12,6 +12,21 @@
 //!
 //! Timing is in-process ([`timing`]): the clock is read around solves, never around set-up, so a
 //! method's grasp-only work (its constructor) is never counted as per-wrench cost.
+//!
+//! The cheapest linearization whose certified gap is within 5% on the paper's flask (what
+//! `sfc recommend --tolerance 0.05` prints):
+//!
+//! ```
+//! use sfc_core::Model;
+//! use sfc_study::certify::{Limits, recommend};
+//!
+//! let flask = sfc_scenarios::flask::scenario(21, Model::SoftLinear { mu: 0.2, mu_s: 0.4 })?;
+//! let r = recommend(&flask.contacts, &flask.wrenches, 0.05, false, Limits::default())?;
+//! assert!(r.cell.gap_max <= 0.05);
+//! // J = 10, the paper's choice, is certified only to about 5.3% there: a finer ring wins.
+//! assert!(r.cell.lin.j() > 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod certify;
 pub mod config;
@@ -47,7 +62,7 @@ impl Progress for Silent {
 }
 
 /// Everything the study produces.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Study {
     /// `reports/sweep.csv`.
     pub sweep: Vec<sweep::SweepRow>,

@@ -1,4 +1,4 @@
-//! The study against independent references: the DIGEST's check value for the flask, inscription
+//! The study against independent references: the check value of docs/equations.md for the flask, inscription
 //! (linearized `s` >= exact `s`), refinement (a finer `J` is more accurate), and the row logic of
 //! the recommendation and the Pareto front on hand-made rows.
 
@@ -114,7 +114,7 @@ fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
 }
 
 #[test]
-fn flask_figure_matches_the_digest_check_value() {
+fn flask_figure_matches_the_check_value_of_docs_equations() {
     let (rows, failures) = sfc_study::flask::run(&tiny());
     assert_eq!(failures, 0);
     let at0 = |method: &str| {
