@@ -83,7 +83,7 @@ fn legend_box(
 ) -> Rect {
     let (w, _) = text_size(&"x".repeat(longest), px);
     let h = entries as i32 * (px as i32 + 6) + 20;
-    (xs.end - w - 60, ys.start, xs.end, ys.start + h)
+    (xs.end - w - 45, ys.start, xs.end, ys.start + h)
 }
 
 fn overlaps(a: &Rect, b: &Rect) -> bool {
@@ -101,7 +101,7 @@ fn place_label(
 ) -> (i32, i32) {
     let (w, h) = size;
     let mut candidates = Vec::new();
-    for step in 0..6 {
+    for step in 0..16 {
         let lift = step * (h + 2);
         for (dx, dy) in [
             (9, -h / 2 - lift),
@@ -116,13 +116,22 @@ fn place_label(
         r.0 >= area.0.start && r.2 <= area.0.end && r.1 >= area.1.start && r.3 <= area.1.end
     };
     let boxed = |(dx, dy): (i32, i32)| (at.0 + dx, at.1 + dy, at.0 + dx + w, at.1 + dy + h);
+    // The first candidate inside the area with no overlap; failing that, the one inside that
+    // overlaps least.
+    let overlap = |r: &Rect| -> i64 {
+        taken
+            .iter()
+            .filter(|t| overlaps(t, r))
+            .map(|t| {
+                i64::from(r.2.min(t.2) - r.0.max(t.0)) * i64::from(r.3.min(t.3) - r.1.max(t.1))
+            })
+            .sum()
+    };
     let chosen = candidates
         .iter()
         .copied()
-        .find(|c| {
-            let r = boxed(*c);
-            inside(&r) && !taken.iter().any(|t| overlaps(t, &r))
-        })
+        .filter(|c| inside(&boxed(*c)))
+        .min_by_key(|c| overlap(&boxed(*c)))
         .unwrap_or((9, -h / 2));
     taken.push(boxed(chosen));
     // The marker itself is not to be covered by a later label.
@@ -586,9 +595,18 @@ impl Chart for AccuracyVsCost<'_> {
                     other => other.to_string(),
                 };
                 let at = chart.backend_coord(&(x, y));
-                let (dx, dy) = place_label(at, text_size(&name, 14), &mut taken, (&xs, &ys));
+                let (w, h) = text_size(&name, 14);
+                let (dx, dy) = place_label(at, (w, h), &mut taken, (&xs, &ys));
+                // A label moved away from its marker is tied to it by a thin line.
+                let end = (if dx > 0 { dx } else { dx + w }, dy + h / 2);
+                let leader = if dy.abs() > h {
+                    vec![(0, 0), end]
+                } else {
+                    Vec::new()
+                };
                 chart.draw_series([EmptyElement::at((x, y))
                     + Cross::new((0, 0), 7, BLACK.stroke_width(2))
+                    + PathElement::new(leader, BLACK.mix(0.45).stroke_width(1))
                     + Text::new(name, (dx, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
