@@ -40,13 +40,25 @@ fuzz_target!(|data: &[u8]| {
     assert!(out.code <= 2, "exit {}", out.code);
     if out.code == 0 {
         assert!(out.stderr.is_empty());
-        // JSON, or clap's --help / --version text.
-        if out.stdout.starts_with('{') {
-            serde_json::from_str::<serde_json::Value>(&out.stdout).expect("stdout is JSON");
-        }
-        assert!(!out.stdout.contains("NaN"));
+        json_or_text(&out.stdout);
     } else {
-        assert!(out.stdout.is_empty());
         assert_eq!(out.stderr.lines().count(), 1, "{}", out.stderr);
+        // A batch answers every line even when some are refused (exit 2): JSON Lines. Any
+        // other failure prints nothing.
+        if !out.stdout.is_empty() {
+            assert!(words.contains(&"batch"), "{}", out.stdout);
+            json_or_text(&out.stdout);
+        }
     }
 });
+
+/// A JSON document, JSON Lines (`--format jsonl`, `sfc batch`), CSV, or clap's --help / --version
+/// text; never NaN (JSON has no infinity either, and serde_json refuses to write one).
+fn json_or_text(stdout: &str) {
+    if stdout.starts_with('{') {
+        for line in stdout.lines() {
+            serde_json::from_str::<serde_json::Value>(line).expect("each line is JSON");
+        }
+    }
+    assert!(!stdout.contains("NaN"));
+}

@@ -384,8 +384,9 @@ fn clap_error(e: &clap::Error) -> Outcome {
 }
 
 /// Runs `sfc` with `args` (the first is the program name) and `stdin` for `-`, collecting what it
-/// writes; on failure `stdout` is empty (what a streaming subcommand wrote before the failure is
-/// dropped).
+/// writes. A refused flag or file, or an internal failure, leaves `stdout` empty (what a streaming
+/// subcommand wrote before the failure is dropped); a batch whose lines were refused keeps every
+/// line's answer (exit status 2).
 pub fn run<I, T>(args: I, stdin: &mut dyn Read) -> Outcome
 where
     I: IntoIterator<Item = T>,
