@@ -97,6 +97,11 @@ def _backend(value):
     return value
 
 
+def _solve_args(method, j, k, backend, warm, bracket):
+    """`solve`'s keyword arguments, checked, in the extension's order."""
+    return (_method(method), _index("--j", j), _index("--k", k), _backend(backend), bool(warm), bool(bracket))
+
+
 def _method(value):
     if not isinstance(value, str):
         raise ValueError(f"--method: expected one of {', '.join(METHODS)}, got {value!r}")
@@ -139,15 +144,7 @@ class Grasp:
         ([f_n, f_o, f_t, f_s] per contact), `time_ns` (n,) (the solver's own clock), `status`
         ("optimal" / "infeasible"), `certificate` (n, 6), `iterations`, `pivots`, and with
         `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
-        return self._grasp.solve(
-            _wrench_array("wrenches", wrenches),
-            _method(method),
-            _index("--j", j),
-            _index("--k", k),
-            _backend(backend),
-            bool(warm),
-            bool(bracket),
-        )
+        return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket))
 
     def closure(self, j=10, k=2):
         """`sfc closure`'s report as a dict: `force_closure`, `primitive_wrenches`, `j`, `k`,
@@ -190,11 +187,6 @@ def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, w
     return _sfc.solve_many(
         [g._grasp for g in grasps],
         arrays,
-        _method(method),
-        _index("--j", j),
-        _index("--k", k),
-        _backend(backend),
-        bool(warm),
-        bool(bracket),
+        *_solve_args(method, j, k, backend, warm, bracket),
         None if threads is None else _index("--threads", threads),
     )
