@@ -173,8 +173,8 @@ fn spec_of(
         warm,
         bracket,
     };
-    spec.check()?;
-    sfc_cli::input::linearization(spec.j, spec.k)?;
+    // The CLI's own check of every flag (J, K, the backend's name), before any grasp is seen.
+    spec.validate()?;
     Ok(spec)
 }
 
