@@ -6,8 +6,9 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sfc_benches::{SCALING, bench_checked, flask_case, scaling_case};
 use sfc_core::{Distributor, Model, Tolerance};
 
-/// The exact methods by name: the native backend cold (`socp`, as the study names it) and with
-/// its default warm start along the trajectory (`socp-warm`), and clarabel.
+/// The exact methods by name: the native backend cold (`socp`, as the study names it), with
+/// its default warm start along the trajectory (`socp-warm`), and its interior point alone,
+/// cold (`socp-ipm`: what the active set buys), and clarabel.
 fn methods(contacts: &[sfc_core::Contact]) -> Vec<(&'static str, Box<dyn Distributor>)> {
     let c = contacts.to_vec();
     vec![
@@ -16,6 +17,14 @@ fn methods(contacts: &[sfc_core::Contact]) -> Vec<(&'static str, Box<dyn Distrib
             Box::new(sfc_socp::Native::new(c.clone()).warm_start(false)),
         ),
         ("socp-warm", Box::new(sfc_socp::Native::new(c.clone()))),
+        (
+            "socp-ipm",
+            Box::new(
+                sfc_socp::Native::new(c.clone())
+                    .warm_start(false)
+                    .interior_point_only(),
+            ),
+        ),
         (
             "socp-clarabel",
             Box::new(sfc_socp::Clarabel::new(c).expect("builds")),

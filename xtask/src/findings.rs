@@ -481,9 +481,10 @@ pub fn readme(study: &Study, quick: bool, elapsed: Duration) -> String {
     let _ = writeln!(
         o,
         "## The exact reference: native against clarabel, and where linearizing stops paying\n\n\
-         The exact least `s` of every wrench comes from the native solver (`sfc-socp`'s interior \
-         point in the six dual variables, stopped only on its certificates: relative gap at most \
-         {:e}, equilibrium residual at most {:e}). On every {}-th grasp of each set it is checked \
+         The exact least `s` of every wrench comes from the native solver (`sfc-socp`, in the six \
+         dual variables: Newton's method on the optimum's active set, an interior point behind it; \
+         every answer accepted only on its certificates: relative gap at most {:e}, equilibrium \
+         residual at most {:e}). On every {}-th grasp of each set it is checked \
          against clarabel (a general conic solver, tolerance 1e-12):\n\n\
          | scenario | model | compared | infeasible for both | largest relative difference | status mismatches |\n\
          |---|---|---|---|---|---|",

@@ -36,7 +36,7 @@ mod clarabel;
 mod native;
 
 pub use clarabel::{Clarabel, SOCP_TOL};
-pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native};
+pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native, Path};
 
 use sfc_core::{Contact, DistributeError, Distributor};
 

@@ -7,7 +7,7 @@ use sfc_core::{
 };
 use sfc_polar::Polar;
 use sfc_scenarios::suite;
-use sfc_socp::{Clarabel, GAP_TOL, Native};
+use sfc_socp::{Clarabel, GAP_TOL, Native, Path};
 
 /// Native and clarabel agree to this (relative), or the certificates say which is right.
 const AGREE: f64 = 1e-8;
@@ -132,4 +132,64 @@ fn zero_wrench_needs_no_force_and_a_rank_deficient_grasp_refuses_what_it_cannot_
     assert_eq!(native.distribute(&moment), Err(DistributeError::Infeasible));
     let u = native.certificate().expect("certificate");
     certifies(&case.contacts, &moment, &u).expect("the certificate holds");
+}
+
+/// The two ways of the native solver are independent methods (Newton's method on the active
+/// set read off an LP, and an interior point): on the flask in both soft models, cold, every
+/// point is answered by the active set, and equals the interior point's answer to `AGREE`
+/// (the interior point's forces balance the wrench to `FEAS_TOL` only, which moves its `s` by
+/// about that much; the active set's balance it to round-off); on the agreement suite they
+/// agree to 1e-6 wherever both answer (forces far larger than the wrench, where the interior
+/// point's residual moves its `s` most, are common there; the suite's test above holds the
+/// active set to `AGREE` against clarabel at its tightest).
+#[test]
+fn the_active_set_and_the_interior_point_agree() {
+    let check = |label: &str, i: usize, a: &Native, b: &Native, sa: f64, sb: f64, rel: f64| {
+        let tol = rel * sa.abs().max(sb.abs()) + 1e-300;
+        assert!(
+            (sa - sb).abs() <= tol,
+            "{label} #{i}: active set {sa}, interior point {sb}, bounds {:?} {:?}",
+            a.bounds(),
+            b.bounds()
+        );
+    };
+    for model in [
+        sfc_core::Model::soft_linear(0.2, 0.4).expect("valid"),
+        sfc_core::Model::soft_elliptic(0.2, 0.4).expect("valid"),
+    ] {
+        let s = sfc_scenarios::flask::scenario(301, model).expect("the flask");
+        let mut active = Native::new(s.contacts.clone()).warm_start(false);
+        let mut ipm = Native::new(s.contacts.clone())
+            .warm_start(false)
+            .interior_point_only();
+        for (i, w) in s.wrenches.iter().enumerate() {
+            let a = active.distribute(w).expect("force closure");
+            assert_eq!(active.last_path(), Some(Path::ActiveSet), "flask #{i}");
+            verify(&s.contacts, w, &a, Tolerance::default()).expect("verify");
+            let b = ipm.distribute(w).expect("force closure");
+            assert_eq!(ipm.last_path(), Some(Path::InteriorPoint));
+            check("flask", i, &active, &ipm, a.s, b.s, AGREE);
+        }
+    }
+    let (mut both, mut by_active) = (0, 0);
+    for case in cases() {
+        let mut active = Native::new(case.contacts.clone());
+        let mut ipm = Native::new(case.contacts.clone()).interior_point_only();
+        for (i, w) in case.wrenches.iter().enumerate() {
+            if let (Ok(a), Ok(b)) = (active.distribute(w), ipm.distribute(w)) {
+                both += 1;
+                if active.last_path() == Some(Path::ActiveSet) {
+                    by_active += 1;
+                }
+                check(&case.label, i, &active, &ipm, a.s, b.s, 1e-6);
+            }
+        }
+    }
+    // The active set is the main path: it answers nearly everything the interior point does
+    // (measured: 90%; the rest are mostly the exact rings, whose optimal forces are not unique,
+    // so that Newton's system is singular at the optimum, and the interior point answers them).
+    assert!(
+        both > 3000 && by_active * 100 > 85 * both,
+        "{by_active} of {both}"
+    );
 }

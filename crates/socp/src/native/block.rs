@@ -396,6 +396,25 @@ impl<const N: usize> Block<N> {
     pub(crate) fn z(&self) -> &[f64; N] {
         &self.z
     }
+
+    /// The block's current slack `s = e - A u`.
+    pub(crate) fn s(&self) -> &[f64; N] {
+        &self.s
+    }
+
+    /// Sets the multipliers (the first `N` of `z`) to an answer found another way.
+    pub(crate) fn set_z(&mut self, z: &[f64]) {
+        self.z.copy_from_slice(&z[..N]);
+    }
+
+    /// Adds the block's share of a force `z` (its first `N` entries) to the checks of an
+    /// answer: `A^T z` to `atz`, `rho z_0` to `terms`.
+    pub(crate) fn add_forces(&self, z: &[f64], atz: &mut V6, terms: &mut f64) {
+        let mut zb = [0.0; N];
+        zb.copy_from_slice(&z[..N]);
+        add_transpose(&self.a, &zb, atz);
+        *terms += self.rho * zb[0];
+    }
 }
 
 #[cfg(test)]

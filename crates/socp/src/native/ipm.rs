@@ -1,26 +1,27 @@
-//! The interior-point iteration: the homogeneous self-dual embedding of the conic pair, with
-//! Nesterov-Todd scaling and Mehrotra's predictor-corrector (as in ECOS and Clarabel), on the
-//! blocks of `block.rs`.
+//! The interior-point iteration (the native solver's fallback): a primal-dual path-following
+//! method with Nesterov-Todd scaling and Mehrotra's predictor-corrector (as in ECOS and
+//! Clarabel), on the blocks of `block.rs`.
 //!
 //! With `q = -c`, the pair is `min q^T x s.t. A x + s = e, s in K` (the polar problem, `x = u`)
-//! and `max -e^T z s.t. A^T z = c, z in K` (the forces). The embedding adds `tau, kappa >= 0`:
+//! and `max -e^T z s.t. A^T z = c, z in K` (the forces). The residuals are
 //!
 //! ```text
-//! r_x   = A^T z - c tau             (the forces' equilibrium, scaled by tau)
-//! r_z   = A x + s - e tau           (zero at the start and kept small)
-//! r_tau = -c^T x + e^T z + kappa    (the duality gap)
+//! r_x   = A^T z - c             (the forces' equilibrium)
+//! r_z   = A x + s - e           (zero at the start x = 0, s = e, and kept at round-off)
 //! ```
 //!
-//! At an optimum `tau > 0` and `(x, z) / tau` solve the pair; a wrench that cannot be balanced
-//! drives `tau -> 0` while `c^T x > 0` grows: `x` is a ray of the polar set. Each Newton system
-//! reduces to `H dx = r1 + B^T y` with `H = sum B^T B` (6 x 6), solved twice per iteration for
-//! the residual parts and once for the `tau` column; the third-pass residual `A^T dz` is refined
-//! against when the Schur complement's round-off (large near the optimum, where `W` spans many
-//! decades) would spoil the step.
+//! and the duality gap `e^T z - c^T x`. At an optimum `(x, z)` solve the pair; a wrench that
+//! cannot be balanced lets `c^T x` grow without bound inside the polar set, and the iteration
+//! stops once it reaches the amplification limit (a certificate). Each Newton system
+//! reduces to `H dx = r1 + B^T y` with `H = sum B^T B` (6 x 6), solved once for the predictor
+//! and once for the corrector; the corrector's residual `A^T dz` is refined against when the
+//! Schur complement's round-off (large near the optimum, where `W` spans many decades) would
+//! spoil the step.
 
+use super::active::ActiveSet;
 use super::block::{Corrector, First, PACKED, Packed, Second, Third};
 use super::cone::dot6;
-use super::{Blocks, End, FEAS_TOL, GAP_TOL, MAX_ITER, Metric, V6, failed};
+use super::{Blocks, End, FEAS_TOL, GAP_TOL, MAX_ITER, Metric, V6, certify, failed};
 use sfc_core::DistributeError;
 
 /// A Cholesky pivot below this fraction of its diagonal entry is round-off (see [`Newton::factor`]).
@@ -38,6 +39,12 @@ const REFINE_FLOOR: f64 = 1e-14;
 
 /// How often a step is halved when its point rounds onto a cone's boundary.
 const BACKTRACKS: usize = 8;
+
+/// The relative duality gaps (with the equilibrium residual as small, relative to the forces'
+/// terms) at which the iteration hands its iterate to the active-set path: once the tight
+/// blocks stand out from the others, Newton's method finishes in a few steps what the interior
+/// point would take several iterations for.
+const CROSSOVER: [f64; 3] = [1e-2, 1e-3, 1e-6];
 
 /// The fraction of the way to the cone's boundary that a step goes.
 const STEP_FRACTION: f64 = 0.99;
@@ -140,6 +147,26 @@ fn start(blocks: &mut Blocks, c: &V6) {
     each_block!(blocks, b => b.centre(zeta));
 }
 
+/// The active-set path's answer from the iterate `x` and the blocks' slacks and multipliers.
+pub(crate) fn cross(
+    blocks: &Blocks,
+    x: &V6,
+    c: &V6,
+    set: &mut ActiveSet,
+) -> Option<super::active::Answer> {
+    let mut s = Vec::new();
+    let mut z = Vec::new();
+    each_block!(ref blocks, b => {
+        let mut sb = [0.0; 4];
+        let mut zb = [0.0; 4];
+        sb[..b.s().len()].copy_from_slice(b.s());
+        zb[..b.z().len()].copy_from_slice(b.z());
+        s.push(sb);
+        z.push(zb);
+    });
+    set.solve_from(x, &s, &z, c)
+}
+
 fn norm(v: &V6) -> f64 {
     dot6(v, v).sqrt()
 }
@@ -149,8 +176,9 @@ fn axpy(a: f64, x: &V6, y: &V6) -> V6 {
 }
 
 /// Iterates from `y` (and the blocks' `s`, `z`) on the normalized problem (`|c| = 1`, rows
-/// scaled and rotated, coordinates from `rank` on held at zero) until a certificate holds.
-/// Returns how it ended and the iterations used.
+/// scaled and rotated, coordinates from `rank` on held at zero) until a certificate holds, or,
+/// with an active-set path, until the active set read off an iterate at one of the
+/// [`CROSSOVER`] gaps gives a certified optimum. Returns how it ended and the iterations used.
 pub(crate) fn iterate(
     blocks: &mut Blocks,
     y: &mut V6,
@@ -158,7 +186,9 @@ pub(crate) fn iterate(
     metric: &Metric,
     goal: &Goal,
     warm: Option<f64>,
+    mut crossover: Option<&mut ActiveSet>,
 ) -> (Result<End, DistributeError>, u32) {
+    let mut crossed = 0;
     let nu = blocks.degree();
     let rank = metric.rank;
     match warm {
@@ -219,6 +249,19 @@ pub(crate) fn iterate(
             if feasible && upper - lower <= GAP_TOL * upper {
                 return (Ok(End::Optimal { lower }), it);
             }
+        }
+        if let Some(set) = crossover.as_deref_mut()
+            && crossed < CROSSOVER.len()
+            && upper - cx <= CROSSOVER[crossed] * upper
+            && norm(&metric.wrench(&rx)) <= CROSSOVER[crossed] * (goal.wrench + f.terms)
+        {
+            crossed += 1;
+            if let Some(answer) = cross(blocks, &x, c, set)
+                && let Some(lower) = certify(blocks, metric, goal, c, &answer)
+            {
+                return (Ok(End::Crossed { answer, lower }), it);
+            }
+            set.forget();
         }
         if !f.interior {
             return (

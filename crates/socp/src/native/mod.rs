@@ -22,22 +22,34 @@
 //!
 //! # The method
 //!
-//! The homogeneous self-dual embedding of the conic pair (as in ECOS and Clarabel), so that one
-//! iteration reaches either an optimum or a certificate that none exists, with Nesterov-Todd
-//! scaling and Mehrotra's predictor-corrector. Each iteration's Newton system reduces to a 6 x 6
-//! positive definite matrix `H = sum_blocks (W^-1 A)^T (W^-1 A)`, assembled in one pass over the
-//! blocks and factored by Cholesky; everything else is a pass over the blocks too. So an
-//! iteration costs O(m), and there is nothing of size `m x m` anywhere.
+//! Two ways to the same certificates, the first the main path:
 //!
-//! The start is `u = 0`, `s = z = e`, `tau = kappa = 1`: perfectly centred, and primal feasible
-//! because the right-hand sides are `e`.
+//! 1. **The active set** ([`active`]): LP (24) on an inner polyhedral approximation of the exact
+//!    polar set, solved by the polar method's LP, names the blocks that are tight at the
+//!    optimum and gives a point near it; Newton's method on the optimality conditions of those
+//!    blocks (a system of `6 + k` unknowns, `k` the tight blocks' multipliers) then converges
+//!    quadratically to the exact optimum. Along a trajectory the last optimum's active set is
+//!    the guess, and the LP is not solved at all. Its cost does not grow with `m` but for one
+//!    pass over the blocks to check the answer, and the LP's.
+//! 2. **The interior point** ([`ipm`], the fallback, when the active set's answer fails a
+//!    certificate or the LP has no optimum): a primal-dual path-following method with
+//!    Nesterov-Todd scaling and Mehrotra's predictor-corrector (as in ECOS and Clarabel), whose
+//!    iterates keep `s = e - A u` exactly primal feasible from the start `u = 0`, `s = e`
+//!    (perfectly centred, because the right-hand sides are `e`), and whose multipliers `z`
+//!    converge to the forces; a wrench that cannot be balanced drives `c^T u` up to the
+//!    amplification limit inside the polar set. Each iteration's Newton system reduces to a
+//!    6 x 6 positive definite matrix `H = sum_blocks (W^-1 A)^T (W^-1 A)`, assembled in one
+//!    pass over the blocks and factored by Cholesky; so an iteration costs O(m), and there is
+//!    nothing of size `m x m` anywhere. If it too ends without a certificate, the active set
+//!    read off its last iterate gets one more try.
 //!
 //! # What it promises
 //!
 //! It stops only on a certificate, each checked on the original data:
-//! - **optimal**: forces `z / tau` in the exact cones (the iterates stay interior) whose
-//!   equilibrium residual is below [`FEAS_TOL`], and a `u` in the exact polar set (the iterate
-//!   `x / tau`, scaled back by its largest load if it leaves the set by round-off) whose objective
+//! - **optimal**: forces `z` in the exact cones (the interior point's iterates stay interior; the
+//!   active set's forces lie on the cones' boundary or are checked to be inside) whose
+//!   equilibrium residual is below [`FEAS_TOL`], and a `u` in the exact polar set (the point
+//!   `u`, scaled back by its largest load if it leaves the set by round-off) whose objective
 //!   `c^T u` is within [`GAP_TOL`] (relative) of `s = sum f_n`. Weak duality then puts the exact
 //!   least `s` between the two.
 //! - **infeasible**: a `u` in the exact polar set with `c^T u` at least
@@ -51,6 +63,20 @@
 mod macros {
     /// Runs `$body` with `$b` bound to each block of every dimension in turn.
     macro_rules! each_block {
+        (ref $blocks:expr, $b:ident => $body:expr) => {{
+            for $b in $blocks.b4.iter() {
+                $body;
+            }
+            for $b in $blocks.b3.iter() {
+                $body;
+            }
+            for $b in $blocks.b2.iter() {
+                $body;
+            }
+            for $b in $blocks.b1.iter() {
+                $body;
+            }
+        }};
         ($blocks:expr, $b:ident => $body:expr) => {{
             for $b in $blocks.b4.iter_mut() {
                 $body;
@@ -68,6 +94,7 @@ mod macros {
     }
 }
 
+mod active;
 mod block;
 mod cone;
 mod ipm;
@@ -269,6 +296,35 @@ impl Metric {
     }
 }
 
+/// The certificates of an optimum (the ones the interior point stops on) for an answer of the
+/// active-set path, checked on the blocks' rows: its forces balance `c` to [`FEAS_TOL`] (they
+/// lie in the exact cones by construction), and its `y`, scaled into the exact polar set by its
+/// largest load, bounds their `s` from below within [`GAP_TOL`]. Returns that bound.
+fn certify(
+    blocks: &Blocks,
+    metric: &Metric,
+    goal: &ipm::Goal,
+    c: &V6,
+    answer: &active::Answer,
+) -> Option<f64> {
+    let mut atz = [0.0; 6];
+    let mut terms = 0.0;
+    let mut worst = f64::NEG_INFINITY;
+    let mut i = 0;
+    each_block!(ref blocks, b => {
+        b.add_forces(&answer.z[i], &mut atz, &mut terms);
+        worst = worst.max(b.load(&answer.y));
+        i += 1;
+    });
+    let upper: f64 = answer.z.iter().map(|z| z[0]).sum();
+    let rx: V6 = std::array::from_fn(|k| atz[k] - c[k]);
+    let r = metric.wrench(&rx);
+    let feasible = dot6(&r, &r).sqrt() <= FEAS_TOL * (goal.wrench + terms);
+    let lower = dot6(c, &answer.y) / worst.max(1.0);
+    (feasible && upper > 0.0 && upper - lower <= GAP_TOL * upper && lower < goal.limit)
+        .then_some(lower)
+}
+
 /// How a solve of the normalized problem ended.
 enum End {
     /// `y`, `z` are optimal to the tolerances; `lower` is the certified bound `c^T y / max(1,
@@ -277,9 +333,21 @@ enum End {
     /// `y` (the iteration's coordinates) lies in the exact polar set with an objective at the
     /// amplification limit.
     Infeasible(V6),
+    /// The active set read off an iterate gave a certified optimum (`lower` as for `Optimal`).
+    Crossed { answer: active::Answer, lower: f64 },
 }
 
-/// The exact problem on the structure-exploiting interior-point method, as a [`Distributor`]
+/// Which way the last optimal solve found its answer (see the module's doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Path {
+    /// Newton's method on the optimum's active set (the main path).
+    ActiveSet,
+    /// The interior-point method (the fallback).
+    InteriorPoint,
+}
+
+/// The exact problem on the structure-exploiting solver (an active set, an interior point behind
+/// it), as a [`Distributor`]
 /// (`socp` with `--backend native`).
 #[derive(Debug, Clone)]
 pub struct Native {
@@ -302,6 +370,13 @@ pub struct Native {
     start: StartChoice,
     /// The last infeasible wrench's certificate, in the original units.
     certificate: Option<Wrench>,
+    /// The main path: Newton's method on the optimum's active set (`None` where the rows do not
+    /// span `u`-space; every solve then runs the interior-point method).
+    active: Option<active::ActiveSet>,
+    /// From the last optimum's active set or the LP's, by the work of each.
+    active_start: StartChoice,
+    /// Which way the last optimal solve went.
+    path: Option<Path>,
 }
 
 fn scaled_column(g: &nalgebra::Matrix6x4<f64>, k: usize, d: &V6, factor: f64) -> V6 {
@@ -366,7 +441,17 @@ impl Native {
         each_block!(blocks, b => all.extend_from_slice(b.rows()));
         let metric = Metric::new(&all);
         each_block!(blocks, b => b.set_rows(b.rows().map(|row| metric.row(&row))));
+        let active = if metric.rank == 6 {
+            let mut rows = Vec::new();
+            each_block!(blocks, b => rows.push(b.rows().to_vec()));
+            active::ActiveSet::new(&rows)
+        } else {
+            None
+        };
         Native {
+            active,
+            active_start: StartChoice::default(),
+            path: None,
             metric,
             contacts,
             layout,
@@ -381,15 +466,28 @@ impl Native {
         }
     }
 
-    /// Allows the warm start (the default) or forbids it. A warm solve starts from the last
-    /// optimum pulled back into the interior (`y = 0.9 y_last`, `z` a tenth of the way to the
-    /// cones' centre). Along a trajectory that is near the next optimum (the flask: 5 iterations
-    /// instead of 9); for unrelated wrenches it is worse than the cold start (random grasps: 15
-    /// instead of 10). So the method keeps the mean iterations of both ways and starts warm only
-    /// while warm solves are the cheaper, trying the other way every 16th solve.
+    /// Allows the warm start (the default) or forbids it. Warm, the active-set path first tries
+    /// the last optimum's active set from the last optimum (no LP), and the interior point, if
+    /// it is needed, starts from the last optimum pulled back into the interior (`y = 0.9
+    /// y_last`, `z` a tenth of the way to the cones' centre). Along a trajectory that is near
+    /// the next optimum; for unrelated wrenches it is worse than the cold start. So each path
+    /// keeps the mean work of both ways and starts warm only while warm solves are the cheaper,
+    /// trying the other way every 16th solve ([`StartChoice`]).
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self
+    }
+
+    /// Turns the active-set path off: every solve runs the interior-point method (for measuring
+    /// what the active set buys, and as an independent check of it).
+    pub fn interior_point_only(mut self) -> Self {
+        self.active = None;
+        self
+    }
+
+    /// Which way the last optimal solve found its answer (`None` after a solve that found none).
+    pub fn last_path(&self) -> Option<Path> {
+        self.path
     }
 
     /// The contacts.
@@ -422,6 +520,92 @@ impl Native {
     /// `D x` for a point `x` of the scaled rows' `u`-space.
     fn unscaled(&self, x: &V6) -> Wrench {
         Wrench::from_fn(|i, _| x[i] * self.scale[i])
+    }
+
+    /// The main path: the optimum from its active set (see [`active`]), accepted only through the
+    /// certificates the interior-point method stops on: the forces (in the exact cones by
+    /// construction) balance `c` to [`FEAS_TOL`], and `y`, scaled into the exact polar set,
+    /// bounds their `s` from below within [`GAP_TOL`]. Returns that bound and the counters
+    /// (Newton steps as iterations, the LP's pivots), or `None` for the interior-point method.
+    fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<(f64, Counters)> {
+        let set = self.active.as_mut()?;
+        let warm = self.active_start.warm(self.warm && set.has_last());
+        let answer = set.solve(c, warm)?;
+        let found = self.accept(&answer, c, goal)?;
+        if answer.lp
+            && let Some(set) = self.active.as_mut()
+        {
+            set.seed_won();
+        }
+        self.active_start.record(warm && !answer.lp, answer.work());
+        Some(found)
+    }
+
+    /// The fallback's last resort: when the interior point ends without a certificate (an
+    /// iterate rounding onto a cone's boundary near the optimum, or no convergence), the active
+    /// set read off its last iterate (see [`active::ActiveSet::solve_from`]), checked alike.
+    fn by_last_iterate(&mut self, c: &V6, goal: &ipm::Goal) -> Option<(f64, Counters)> {
+        let answer = ipm::cross(&self.blocks, &self.y, c, self.active.as_mut()?)?;
+        self.accept(&answer, c, goal)
+    }
+
+    /// An answer of the active-set path, if it holds the certificates of an optimum; its blocks'
+    /// multipliers are then the method's state (the next warm start's).
+    fn accept(
+        &mut self,
+        answer: &active::Answer,
+        c: &V6,
+        goal: &ipm::Goal,
+    ) -> Option<(f64, Counters)> {
+        let Some(lower) = certify(&self.blocks, &self.metric, goal, c, answer) else {
+            if let Some(set) = self.active.as_mut() {
+                set.forget();
+            }
+            return None;
+        };
+        self.take(answer);
+        Some((
+            lower,
+            Counters {
+                iterations: u64::from(answer.steps),
+                pivots: answer.pivots,
+                ..Counters::default()
+            },
+        ))
+    }
+
+    /// Makes a certified answer of the active-set path the method's state (the next warm
+    /// start's): its multipliers in the blocks, its `y`.
+    fn take(&mut self, answer: &active::Answer) {
+        let mut i = 0;
+        each_block!(self.blocks, b => {
+            b.set_z(&answer.z[i]);
+            i += 1;
+        });
+        self.y = answer.y;
+        self.warm_ready = true;
+    }
+
+    fn interior_optimum(&mut self, lower: f64, scale: f64, counters: Counters) -> Distribution {
+        self.path = Some(Path::InteriorPoint);
+        self.optimum(lower, scale, counters)
+    }
+
+    /// The distribution of an optimal solve of the normalized problem (forces `scale` times the
+    /// blocks' multipliers), its certified bounds kept.
+    fn optimum(&mut self, lower: f64, scale: f64, counters: Counters) -> Distribution {
+        let forces: Vec<ContactForce> = self
+            .forces()
+            .into_iter()
+            .map(|f| f.map(|v| v * scale))
+            .collect();
+        let s = forces.iter().map(|f| f[0]).sum();
+        self.bounds = Some((lower * scale, s));
+        Distribution {
+            s,
+            forces,
+            counters,
+        }
     }
 
     /// The forces `z` of each contact, in its `{n, o, t}` frame, for the normalized problem.
@@ -478,6 +662,7 @@ impl Distributor for Native {
         }
         self.certificate = None;
         self.bounds = None;
+        self.path = None;
         let m = self.contacts.len();
         let dc: V6 = std::array::from_fn(|i| -w_ext[i] * self.scale[i]);
         let size = dot6(&dc, &dc).sqrt();
@@ -518,38 +703,63 @@ impl Distributor for Native {
             limit: MAX_AMPLIFICATION * size / scale,
             wrench: size / scale,
         };
+        if let Some((lower, counters)) = self.by_active_set(&c, &goal) {
+            self.path = Some(Path::ActiveSet);
+            return Ok(self.optimum(lower, scale, counters));
+        }
         let mut warm = self.choose_warm().then_some(WARM_THETA);
         self.warm_ready = false;
-        let (mut end, mut iterations) =
-            ipm::iterate(&mut self.blocks, &mut self.y, &c, &self.metric, &goal, warm);
+        let (mut end, mut iterations) = ipm::iterate(
+            &mut self.blocks,
+            &mut self.y,
+            &c,
+            &self.metric,
+            &goal,
+            warm,
+            self.active.as_mut(),
+        );
         // A warm start that ends without a certificate is retried cold (a start near the
         // boundary of a degenerate grasp's cones can leave no room to converge).
         if warm.is_some() && end.is_err() {
             warm = None;
-            (end, iterations) =
-                ipm::iterate(&mut self.blocks, &mut self.y, &c, &self.metric, &goal, None);
+            (end, iterations) = ipm::iterate(
+                &mut self.blocks,
+                &mut self.y,
+                &c,
+                &self.metric,
+                &goal,
+                None,
+                self.active.as_mut(),
+            );
+        }
+        if end.is_err()
+            && let Some((lower, mut counters)) = self.by_last_iterate(&c, &goal)
+        {
+            counters.iterations += u64::from(iterations);
+            self.path = Some(Path::ActiveSet);
+            return Ok(self.optimum(lower, scale, counters));
         }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
         if self.warm_ready {
             self.start.record(warm.is_some(), f64::from(iterations));
         }
         match end? {
-            End::Optimal { lower } => {
-                let forces: Vec<ContactForce> = self
-                    .forces()
-                    .into_iter()
-                    .map(|f| f.map(|v| v * scale))
-                    .collect();
-                let s = forces.iter().map(|f| f[0]).sum();
-                self.bounds = Some((lower * scale, s));
-                Ok(Distribution {
-                    s,
-                    forces,
-                    counters: Counters {
-                        iterations: u64::from(iterations),
-                        ..Counters::default()
-                    },
-                })
+            End::Optimal { lower } => Ok(self.interior_optimum(
+                lower,
+                scale,
+                Counters {
+                    iterations: u64::from(iterations),
+                    ..Counters::default()
+                },
+            )),
+            End::Crossed { answer, lower } => {
+                self.take(&answer);
+                self.path = Some(Path::ActiveSet);
+                let counters = Counters {
+                    iterations: u64::from(iterations + answer.steps),
+                    ..Counters::default()
+                };
+                Ok(self.optimum(lower, scale, counters))
             }
             End::Infeasible(y) => {
                 // Back to the original units: u = D x has the loads of y, and
