@@ -193,3 +193,34 @@ fn the_active_set_and_the_interior_point_agree() {
         "{by_active} of {both}"
     );
 }
+
+/// A grasp of many contacts (240 soft-elliptic fingers on a sphere, random wrenches): the
+/// interior point on a working set of the most loaded blocks, grown until its optimum loads no
+/// other block above 1, equals clarabel on the whole problem to `AGREE`.
+#[test]
+fn many_contacts_are_solved_on_a_working_set() {
+    use sfc_scenarios::generate::{self, GraspSpec, ModelKind, Shape};
+    let spec = GraspSpec::new(Shape::Sphere { radius: 40.0 }, 240, ModelKind::SoftElliptic);
+    let mut rng = generate::rng(11);
+    let contacts = spec.sample(&mut rng).expect("a grasp");
+    let wrenches = generate::wrenches(&mut rng, 8, 2.0, 80.0);
+    let mut native = Native::new(contacts.clone()).warm_start(false);
+    let mut clarabel = Clarabel::with_tolerance(contacts.clone(), 1e-12).expect("builds");
+    let mut working = 0;
+    for (i, w) in wrenches.iter().enumerate() {
+        let n = native.distribute(w).expect("force closure");
+        verify(&contacts, w, &n, Tolerance::default()).expect("verify");
+        if native.last_path() == Some(Path::WorkingSet) {
+            working += 1;
+        }
+        let c = clarabel.distribute(w).expect("force closure");
+        assert!(
+            (n.s - c.s).abs() <= AGREE * c.s,
+            "#{i}: native {} ({:?}), clarabel {}",
+            n.s,
+            native.last_path(),
+            c.s
+        );
+    }
+    assert!(working > 0, "the working set answered none");
+}

@@ -136,6 +136,8 @@ pub(crate) struct ActiveSet {
     solves: u32,
     seed_tries: u32,
     seed_wins: u32,
+    /// The coarse LP's optimum for the last objective it was solved for.
+    lp_point: Option<(V6, V6)>,
 }
 
 /// The LP of one inner approximation, and where its columns come from.
@@ -295,7 +297,7 @@ impl Seed {
     }
 }
 
-/// The answer of one Newton solve: `y` and every block's force `z_b` in block coordinates.
+/// An answer of the active-set path: `y` and every block's force `z_b` in block coordinates.
 pub(crate) struct Answer {
     pub(crate) y: V6,
     pub(crate) z: Vec<[f64; 4]>,
@@ -355,12 +357,33 @@ impl ActiveSet {
             solves: 0,
             seed_tries: 0,
             seed_wins: 0,
+            lp_point: None,
         })
     }
 
     /// Forgets the last optimum.
     pub(crate) fn forget(&mut self) {
         self.last = None;
+    }
+
+    /// The coarse LP's optimum for `c` (a point of the exact polar set near the exact optimum:
+    /// the working set's start), solved unless the last solve did; `None` if it has none.
+    pub(crate) fn lp_point(&mut self, c: &V6) -> Option<V6> {
+        if let Some((last, y)) = self.lp_point
+            && last == *c
+        {
+            return Some(y);
+        }
+        let seed = self.seeds.first_mut()?;
+        seed.lp.reset();
+        match seed.lp.solve(c) {
+            Ok(Outcome::Optimal) => {
+                let y = *seed.lp.u();
+                self.lp_point = Some((*c, y));
+                Some(y)
+            }
+            _ => None,
+        }
     }
 
     /// Counts a certified answer from an LP's guess (see [`ActiveSet::solve`]).
@@ -402,6 +425,9 @@ impl ActiveSet {
             let Some((guess, p)) = self.seeds[i].guess(&self.faces, c) else {
                 continue;
             };
+            if i == 0 {
+                self.lp_point = Some((*c, *self.seeds[0].lp.u()));
+            }
             pivots += p;
             if let Some(a) = self.refine(guess, c, pivots, true) {
                 return Some(a);

@@ -40,8 +40,12 @@
 //!    amplification limit inside the polar set. Each iteration's Newton system reduces to a
 //!    6 x 6 positive definite matrix `H = sum_blocks (W^-1 A)^T (W^-1 A)`, assembled in one
 //!    pass over the blocks and factored by Cholesky; so an iteration costs O(m), and there is
-//!    nothing of size `m x m` anywhere. If it too ends without a certificate, the active set
-//!    read off its last iterate gets one more try.
+//!    nothing of size `m x m` anywhere. On a grasp of many blocks it runs first on a working
+//!    set (the blocks most loaded at the coarse LP's optimum, grown by those its optimum
+//!    overloads: few contacts are tight at an optimum, so the set stays small), then, if that
+//!    does not end on a certificate, on every block, handing its iterate to the active-set
+//!    path at relative gaps 1e-2, 1e-3 and 1e-6 (the crossover) and once more when it ends
+//!    without a certificate.
 //!
 //! # What it promises
 //!
@@ -137,9 +141,55 @@ struct Blocks {
 impl Blocks {
     /// The cone degree `nu`: one per block.
     fn degree(&self) -> f64 {
-        (self.b4.len() + self.b3.len() + self.b2.len() + self.b1.len()) as f64
+        self.len() as f64
+    }
+
+    /// The number of blocks.
+    fn len(&self) -> usize {
+        self.b4.len() + self.b3.len() + self.b2.len() + self.b1.len()
+    }
+
+    /// The blocks whose index (in [`each_block`]'s order) is marked in `keep`.
+    fn subset(&self, keep: &[bool]) -> Blocks {
+        let mut marks = keep.iter();
+        let mut kept = || marks.next().copied().unwrap_or(false);
+        Blocks {
+            b4: self.b4.iter().filter(|_| kept()).copied().collect(),
+            b3: self.b3.iter().filter(|_| kept()).copied().collect(),
+            b2: self.b2.iter().filter(|_| kept()).copied().collect(),
+            b1: self.b1.iter().filter(|_| kept()).copied().collect(),
+        }
+    }
+
+    /// Every block's load `g_n + h(g)` at `y`, in [`each_block`]'s order.
+    fn loads(&self, y: &V6) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.len());
+        each_block!(ref self, b => out.push(b.load(y)));
+        out
+    }
+
+    /// Every block's multipliers (zero-padded to 4), in [`each_block`]'s order.
+    fn multipliers(&self) -> Vec<[f64; 4]> {
+        let mut out = Vec::with_capacity(self.len());
+        each_block!(ref self, b => {
+            let mut z = [0.0; 4];
+            z[..b.z().len()].copy_from_slice(b.z());
+            out.push(z);
+        });
+        out
     }
 }
+
+/// Grasps of at least this many blocks run the interior point on a working set first.
+const WORKING_MIN: usize = 48;
+
+/// The working set's first size, and how many of the most loaded blocks outside it join per
+/// round (at least; half the set's size if that is more).
+const WORKING_START: usize = 24;
+const WORKING_GROW: usize = 8;
+
+/// A block outside the working set whose load exceeds 1 by this joins it.
+const WORKING_TOL: f64 = 1e-12;
 
 /// Where a contact's force is read from.
 #[derive(Debug, Clone, Copy)]
@@ -342,7 +392,9 @@ enum End {
 pub enum Path {
     /// Newton's method on the optimum's active set (the main path).
     ActiveSet,
-    /// The interior-point method (the fallback).
+    /// The interior-point method on a working set of the blocks (many contacts).
+    WorkingSet,
+    /// The interior-point method on every block (the fallback).
     InteriorPoint,
 }
 
@@ -541,6 +593,77 @@ impl Native {
         Some(found)
     }
 
+    /// The interior point on a working set of blocks (for grasps of [`WORKING_MIN`] blocks or
+    /// more): the most loaded blocks at the coarse LP's optimum, grown by the most loaded
+    /// blocks outside it until the working set's optimum loads none of them above 1. Its
+    /// optimum is then the whole problem's (the other blocks' multipliers are zero), and is
+    /// accepted on the same certificates; a working set whose polar set reaches the
+    /// amplification limit inside the whole polar set certifies "cannot be balanced" (returned
+    /// as `Err(y)`). `None` if it ends otherwise (the whole interior point then runs).
+    fn by_working_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Result<(f64, Counters), V6>> {
+        let m = self.blocks.len();
+        if m < WORKING_MIN {
+            return None;
+        }
+        let y0 = self.active.as_mut()?.lp_point(c)?;
+        let loads = self.blocks.loads(&y0);
+        let mut order: Vec<usize> = (0..m).collect();
+        order.sort_by(|&a, &b| loads[b].total_cmp(&loads[a]));
+        let mut keep = vec![false; m];
+        for &b in order.iter().take(WORKING_START) {
+            keep[b] = true;
+        }
+        let mut iterations = 0;
+        let mut size = WORKING_START.min(m);
+        while size < m {
+            let mut sub = self.blocks.subset(&keep);
+            let mut y = [0.0; 6];
+            let (end, it) = ipm::iterate(&mut sub, &mut y, c, &self.metric, goal, None, None);
+            iterations += it;
+            let (point, optimal) = match end {
+                Ok(End::Optimal { .. }) => (y, true),
+                Ok(End::Infeasible(u)) => (u, false),
+                _ => return None,
+            };
+            let loads = self.blocks.loads(&point);
+            let mut over: Vec<usize> = (0..m)
+                .filter(|&b| !keep[b] && loads[b] > 1.0 + WORKING_TOL)
+                .collect();
+            if over.is_empty() {
+                if !optimal {
+                    // Scaled into the whole polar set, it must still reach the limit.
+                    let worst = loads.iter().copied().fold(1.0_f64, f64::max);
+                    let u = point.map(|v| v / worst);
+                    return (dot6(c, &u) >= goal.limit).then_some(Err(u));
+                }
+                let zs = sub.multipliers();
+                let mut z = vec![[0.0; 4]; m];
+                let mut next = zs.iter();
+                for (b, zb) in z.iter_mut().enumerate() {
+                    if keep[b] {
+                        *zb = *next.next()?;
+                    }
+                }
+                let answer = active::Answer {
+                    y: point,
+                    z,
+                    steps: 0,
+                    pivots: 0,
+                    lp: true,
+                };
+                let (lower, mut counters) = self.accept(&answer, c, goal)?;
+                counters.iterations = u64::from(iterations);
+                return Some(Ok((lower, counters)));
+            }
+            over.sort_by(|&a, &b| loads[b].total_cmp(&loads[a]));
+            for &b in over.iter().take(WORKING_GROW.max(size / 2)) {
+                keep[b] = true;
+                size += 1;
+            }
+        }
+        None
+    }
+
     /// The fallback's last resort: when the interior point ends without a certificate (an
     /// iterate rounding onto a cone's boundary near the optimum, or no convergence), the active
     /// set read off its last iterate (see [`active::ActiveSet::solve_from`]), checked alike.
@@ -706,6 +829,17 @@ impl Distributor for Native {
         if let Some((lower, counters)) = self.by_active_set(&c, &goal) {
             self.path = Some(Path::ActiveSet);
             return Ok(self.optimum(lower, scale, counters));
+        }
+        match self.by_working_set(&c, &goal) {
+            Some(Ok((lower, counters))) => {
+                self.path = Some(Path::WorkingSet);
+                return Ok(self.optimum(lower, scale, counters));
+            }
+            Some(Err(y)) => {
+                self.certificate = Some(self.original_units(&y));
+                return Err(DistributeError::Infeasible);
+            }
+            None => {}
         }
         let mut warm = self.choose_warm().then_some(WARM_THETA);
         self.warm_ready = false;
