@@ -4,7 +4,8 @@
 //!   `README.md` of reports/ (`sfc-report`), with a progress bar.
 //! - `check-reports DIR`: checks that every file `reproduce` writes is there and parses (CI).
 //! - `soak [--cases N] [--first S] [--backend B | --exact]`: seeded hard cases through polar and one l1lp
-//!   backend; reports every disagreement, fails if there is one.
+//!   backend (`highs-raw`, with the feature `highs`: HiGHS on the raw rows, sharing none of the
+//!   project's reductions); reports every disagreement, fails if there is one.
 
 mod check;
 mod findings;
@@ -47,7 +48,8 @@ enum Task {
         /// The first seed.
         #[arg(long, default_value_t = 0)]
         first: u64,
-        /// The l1lp backend to compare with.
+        /// The l1lp backend to compare with (`highs-raw` with the feature `highs`: the
+        /// independent comparator, HiGHS on the raw rows).
         #[arg(long, default_value = "microlp")]
         backend: String,
         /// Compare the exact problem's two backends (native against clarabel) instead.
@@ -156,8 +158,9 @@ fn main() -> ExitCode {
                 println!(
                     "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
                  {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
-                 kappa up to {:.1e}), {} infeasible for both, {} disagreements; {} infeasible answers \
-                 without an accepted certificate",
+                 kappa up to {:.1e}), {} infeasible for both, {} disagreements ({} false infeasibles, \
+                 {} false feasibles, {} values apart, taking {backend} as the judge); {} infeasible \
+                 answers without an accepted certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -169,6 +172,9 @@ fn main() -> ExitCode {
                     r.kappa_max,
                     r.infeasible,
                     r.disagreements.len(),
+                    r.false_infeasible,
+                    r.false_feasible,
+                    r.apart,
                     r.uncertified
                 );
             }

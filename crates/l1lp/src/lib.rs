@@ -31,12 +31,16 @@
 mod clarabel_backend;
 #[cfg(feature = "highs")]
 mod highs_backend;
+#[cfg(feature = "highs")]
+mod highs_raw;
 mod microlp_backend;
 mod reduce;
 
 pub use clarabel_backend::{CLARABEL_ACCURACY, CLARABEL_TOL, Clarabel};
 #[cfg(feature = "highs")]
 pub use highs_backend::Highs;
+#[cfg(feature = "highs")]
+pub use highs_raw::{HighsRaw, RAW_TOL};
 pub use microlp_backend::MicroLp;
 pub use sfc_core::MAX_AMPLIFICATION;
 

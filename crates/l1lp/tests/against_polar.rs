@@ -105,3 +105,44 @@ fn an_unknown_backend_is_none() {
     .expect("valid");
     assert!(backend("cplex", g).is_none());
 }
+
+/// The soak's independent comparator (HiGHS on the raw rows, none of the project's reductions)
+/// against the polar method on the flask and the random grasps of the agreement suite: where
+/// HiGHS reaches a verdict, the same verdict and the same `s` (to 1e-6: HiGHS's vertex is not
+/// refined), and its forces pass `verify` at 1e-6.
+#[cfg(feature = "highs")]
+#[test]
+fn the_raw_comparator_agrees_with_polar() {
+    let mut cases = suite::flask_cases();
+    cases.extend(suite::random_cases(60));
+    let (mut agreed, mut unknown) = (0, 0);
+    for case in &cases {
+        let g = Grasp::new(
+            case.contacts.clone(),
+            Linearization::new(case.j, case.k).expect("valid"),
+        )
+        .expect("valid grasp");
+        let mut polar = Polar::new(g.clone());
+        let mut raw = sfc_l1lp::HighsRaw::new(g.clone());
+        for (i, w) in case.wrenches.iter().enumerate() {
+            match (polar.distribute(w), raw.distribute(w)) {
+                (Ok(p), Ok(r)) => {
+                    assert!(
+                        (p.s - r.s).abs() <= 1e-6 * p.s.max(r.s),
+                        "{} #{i}: polar {} raw {}",
+                        case.label,
+                        p.s,
+                        r.s
+                    );
+                    verify(g.contacts(), w, &r, Tolerance::uniform(1e-6))
+                        .unwrap_or_else(|e| panic!("{} #{i}: {e}", case.label));
+                    agreed += 1;
+                }
+                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => agreed += 1,
+                (_, Err(DistributeError::Failed { .. })) => unknown += 1,
+                (p, r) => panic!("{} #{i}: polar {p:?}, raw {r:?}", case.label),
+            }
+        }
+    }
+    assert!(agreed > 500 && unknown * 100 < agreed, "{agreed} {unknown}");
+}

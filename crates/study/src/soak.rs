@@ -62,6 +62,16 @@ pub struct SoakReport {
     /// ([`sfc_core::certifies_infeasible_linearized`], or [`sfc_core::certifies_infeasible`] for
     /// the exact cones), summed over both methods.
     pub uncertified: u64,
+    /// Of the disagreements, polar against the l1lp backend taken as the judge: wrenches polar
+    /// calls infeasible and the backend balances ("false infeasibles"), wrenches polar balances
+    /// and the backend calls infeasible ("false feasibles"), and optima whose `s` differ beyond
+    /// the tolerance ("values apart"). With `highs-raw` ([`sfc_l1lp::HighsRaw`], feature
+    /// `highs`) the judge shares nothing with the project's reductions.
+    pub false_infeasible: u64,
+    /// See `false_infeasible`.
+    pub false_feasible: u64,
+    /// See `false_infeasible`.
+    pub apart: u64,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
 }
@@ -101,6 +111,9 @@ struct Part {
     certified: u64,
     clarabel_wrong: u64,
     uncertified: u64,
+    false_infeasible: u64,
+    false_feasible: u64,
+    apart: u64,
     out: Vec<Disagreement>,
 }
 
@@ -114,6 +127,9 @@ impl Part {
         self.certified += p.certified;
         self.clarabel_wrong += p.clarabel_wrong;
         self.uncertified += p.uncertified;
+        self.false_infeasible += p.false_infeasible;
+        self.false_feasible += p.false_feasible;
+        self.apart += p.apart;
         self.out.extend(p.out);
     }
 }
@@ -247,7 +263,15 @@ fn one(seed: u64, backend: &str) -> Part {
         }
     };
     let mut polar = Polar::new(g.clone());
-    let mut lp: Box<dyn Distributor> = match sfc_l1lp::backend(backend, g.clone()) {
+    let (mut false_infeasible, mut false_feasible, mut apart) = (0, 0, 0);
+    let built = match backend {
+        #[cfg(feature = "highs")]
+        "highs-raw" => Some(Ok(
+            Box::new(sfc_l1lp::HighsRaw::new(g.clone())) as Box<dyn Distributor>
+        )),
+        _ => sfc_l1lp::backend(backend, g.clone()),
+    };
+    let mut lp: Box<dyn Distributor> = match built {
         Some(Ok(b)) => b,
         Some(Err(e)) => {
             push(0, format!("{backend} not built: {e}"));
@@ -296,6 +320,7 @@ fn one(seed: u64, backend: &str) -> Part {
                     opt += 1;
                     conditioned += 1;
                 } else {
+                    apart += 1;
                     push(
                         i,
                         format!("s differs: polar {a:e}, {backend} {b:e} (kappa {kappa:e})"),
@@ -303,7 +328,14 @@ fn one(seed: u64, backend: &str) -> Part {
                 }
             }
             (Ok(None), Ok(None)) => inf += 1,
-            (p, l) => push(i, format!("polar {p:?}, {backend} {l:?}")),
+            (p, l) => {
+                match (&p, &l) {
+                    (Ok(None), Ok(Some(_))) => false_infeasible += 1,
+                    (Ok(Some(_)), Ok(None)) => false_feasible += 1,
+                    _ => {}
+                }
+                push(i, format!("polar {p:?}, {backend} {l:?}"))
+            }
         }
     }
     Part {
@@ -315,6 +347,9 @@ fn one(seed: u64, backend: &str) -> Part {
         certified: 0,
         clarabel_wrong: 0,
         uncertified,
+        false_infeasible,
+        false_feasible,
+        apart,
         out,
     }
 }
@@ -369,6 +404,9 @@ fn run_with(
     report.certified = all.certified;
     report.clarabel_wrong = all.clarabel_wrong;
     report.uncertified = all.uncertified;
+    report.false_infeasible = all.false_infeasible;
+    report.false_feasible = all.false_feasible;
+    report.apart = all.apart;
     report.disagreements = all.out;
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report
