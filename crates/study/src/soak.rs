@@ -65,7 +65,7 @@ pub struct SoakReport {
     /// Of the disagreements, polar against the l1lp backend taken as the judge: wrenches polar
     /// calls infeasible and the backend balances ("false infeasibles"), wrenches polar balances
     /// and the backend calls infeasible ("false feasibles"), and optima whose `s` differ beyond
-    /// the tolerance ("values apart"). With `highs-raw` ([`sfc_l1lp::HighsRaw`], feature
+    /// the tolerance ("values apart"). With `highs-raw` (`sfc_l1lp::HighsRaw`, feature
     /// `highs`) the judge shares nothing with the project's reductions.
     pub false_infeasible: u64,
     /// See `false_infeasible`.

@@ -645,21 +645,15 @@ impl ActiveSet {
             for &(b, o) in &offsets {
                 let f = &self.faces[b];
                 let ay = f.times(&g.y);
-                match g.states[b] {
+                // A curved or flat block's gradient and residual, and a curved one's curvature
+                // `lambda / rho (A_t^T A_t - p p^T)` as `(lambda / rho, p)`.
+                let (col, r, bend) = match g.states[b] {
                     State::Flat(d) => {
                         let col: V6 = std::array::from_fn(|i| {
                             f.a[0][i] + if f.n == 2 { d * f.a[1][i] } else { 0.0 }
                         });
-                        let lam = g.z[b][0];
-                        for i in 0..6 {
-                            rx[i] += lam * col[i];
-                            m[i][o] = col[i];
-                            big = big.max(col[i].abs());
-                        }
-                        terms += lam.abs() * dot6(&col, &col).sqrt();
                         let r = ay[0] + if f.n == 2 { d * ay[1] } else { 0.0 } - 1.0;
-                        rhs[o] = -r;
-                        con = con.max(r.abs());
+                        (col, r, None)
                     }
                     State::Curved => {
                         let rho = tail(&ay, f.n);
@@ -674,22 +668,7 @@ impl ActiveSet {
                             (1..f.n).map(|k| t[k] * f.a[k][i]).sum::<f64>()
                         });
                         let col: V6 = std::array::from_fn(|i| f.a[0][i] + p[i]);
-                        let lam = g.z[b][0];
-                        for i in 0..6 {
-                            rx[i] += lam * col[i];
-                            m[i][o] = col[i];
-                            big = big.max(col[i].abs());
-                        }
-                        terms += lam.abs() * dot6(&col, &col).sqrt();
-                        let r = ay[0] + rho - 1.0;
-                        rhs[o] = -r;
-                        con = con.max(r.abs());
-                        let w = lam / rho;
-                        for i in 0..6 {
-                            for j in 0..6 {
-                                m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
-                            }
-                        }
+                        (col, ay[0] + rho - 1.0, Some((g.z[b][0] / rho, p)))
                     }
                     State::Apex => {
                         for k in 0..f.n {
@@ -704,8 +683,25 @@ impl ActiveSet {
                             rhs[o + k] = -r;
                             con = con.max(r.abs());
                         }
+                        continue;
                     }
-                    State::Inactive => {}
+                    State::Inactive => continue,
+                };
+                let lam = g.z[b][0];
+                for i in 0..6 {
+                    rx[i] += lam * col[i];
+                    m[i][o] = col[i];
+                    big = big.max(col[i].abs());
+                }
+                terms += lam.abs() * dot6(&col, &col).sqrt();
+                rhs[o] = -r;
+                con = con.max(r.abs());
+                if let Some((w, p)) = bend {
+                    for i in 0..6 {
+                        for j in 0..6 {
+                            m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
+                        }
+                    }
                 }
             }
             let res = rx.iter().fold(0.0_f64, |a, v| a.max(v.abs()));

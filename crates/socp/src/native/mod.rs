@@ -65,36 +65,28 @@
 
 #[macro_use]
 mod macros {
-    /// Runs `$body` with `$b` bound to each block of every dimension in turn.
+    /// Runs `$body` with `$b` bound to each block of every dimension in turn (`ref`: shared).
     macro_rules! each_block {
-        (ref $blocks:expr, $b:ident => $body:expr) => {{
-            for $b in $blocks.b4.iter() {
+        (@ $iter:ident, $blocks:expr, $b:ident => $body:expr) => {{
+            for $b in $blocks.b4.$iter() {
                 $body;
             }
-            for $b in $blocks.b3.iter() {
+            for $b in $blocks.b3.$iter() {
                 $body;
             }
-            for $b in $blocks.b2.iter() {
+            for $b in $blocks.b2.$iter() {
                 $body;
             }
-            for $b in $blocks.b1.iter() {
-                $body;
-            }
-        }};
-        ($blocks:expr, $b:ident => $body:expr) => {{
-            for $b in $blocks.b4.iter_mut() {
-                $body;
-            }
-            for $b in $blocks.b3.iter_mut() {
-                $body;
-            }
-            for $b in $blocks.b2.iter_mut() {
-                $body;
-            }
-            for $b in $blocks.b1.iter_mut() {
+            for $b in $blocks.b1.$iter() {
                 $body;
             }
         }};
+        (ref $blocks:expr, $b:ident => $body:expr) => {
+            each_block!(@ iter, $blocks, $b => $body)
+        };
+        ($blocks:expr, $b:ident => $body:expr) => {
+            each_block!(@ iter_mut, $blocks, $b => $body)
+        };
     }
 }
 
