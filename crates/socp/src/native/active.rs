@@ -33,16 +33,18 @@
 //! over a few unit directions `d` with `r` their inradius (the polar of a circumscribed cone:
 //! eq. (9) and (10) with the edges pushed out to touch the exact cone's section from outside;
 //! `N <= 2` blocks are polyhedral already and stay exact). Its points lie in the exact polar
-//! set, so its optimum is bounded whenever the exact one is,
-//! solved by the polar method's LP ([`sfc_polar::lp::PolarLp`]): its optimum `u_b` is the start
-//! `y`, its active columns give each block's state (no active column: inactive; fewer than `N`:
-//! curved or flat; `N` or more: apex), their multipliers the start `lambda_b` and `z_b`.
+//! set, so its optimum is bounded whenever the exact one is. It is solved by the polar method's
+//! LP ([`sfc_polar::lp::PolarLp`]), coarse polygons first, then fine ones: its optimum `u_b` is
+//! the start `y`, its active columns give each block's state (no active column: inactive; fewer
+//! than `N`: curved or flat; `N` or more: apex), their multipliers the start `lambda_b` and `z_b`.
+//! Along a trajectory the last optimum is the start instead, and an interior point's iterate
+//! can be one too ([`ActiveSet::solve_from`]).
 //!
 //! The states can be wrong (the linearization moves the optimum). A solve whose answer breaks
 //! a condition the system does not hold (a negative `lambda_b`, an apex force outside its cone,
-//! an inactive block loaded above 1) changes those blocks' states and solves again, a few
-//! times; the caller accepts the answer only through the certificates of the interior-point
-//! method (`mod.rs`), and otherwise falls back to that method.
+//! an inactive block loaded above 1) changes one state of each kind and solves again, at most
+//! [`MAX_ROUNDS`] times; the caller accepts the answer only through the certificates of the
+//! interior-point method (`mod.rs`), and otherwise goes on to that method.
 
 use super::V6;
 use super::cone::dot6;
@@ -58,7 +60,8 @@ const MAX_NEWTON: u32 = 20;
 /// Changes of the active set after the first guess.
 const MAX_ROUNDS: u32 = 8;
 
-/// A pivot of the Newton system below this fraction of the matrix's largest entry is singular:
+/// A pivot of the Newton system below this fraction of the size of its entries (the largest
+/// gradient entry or curvature diagonal) is singular:
 /// the tight constraints' gradients are dependent, and the guessed set is not a vertex's.
 const PIVOT_TOL: f64 = 1e-12;
 
