@@ -18,6 +18,15 @@ pub enum Step4 {
     Paper,
 }
 
+/// How Step 2 ended, after its fallback ([`Polar::vertex`]).
+enum Vertex {
+    /// A vertex of `Q*` to read the forces off; `inside` if the walk's own vertex was (no repair
+    /// was needed, so a later one may still help).
+    Optimal { inside: bool },
+    /// The wrench cannot be balanced.
+    Infeasible,
+}
+
 /// The polar-LP method: LP (24) on the primitive wrenches, then `lambda` read off the face of
 /// `Q` that the optimum `u_b` supports (steps 3-5).
 #[derive(Debug, Clone)]
@@ -364,6 +373,89 @@ impl Polar {
             .collect()
     }
 
+    /// Step 2's vertex, judged on Step 3's pass: `u_b` must lie in `Q*` (22). A walk that ends
+    /// outside it, or reports "unbounded", may have passed a constraint whose pivot was below its
+    /// tolerance (columns over many decades), and the fallback decides, in this order:
+    ///
+    /// 1. the primal simplex, which prices every constraint: it repairs the vertex, or its phase
+    ///    1 cannot carry the wrench, and the wrench cannot be balanced (a walk that ended just
+    ///    outside `Q*`: robustness soak, seed 66872);
+    /// 2. undecided, the wrench's distance from the cone of `W` decides whether it can be
+    ///    balanced at all (seed 66872: the primal simplex's basis lost its digits; seed 260234:
+    ///    a warm walk's "unbounded" was wrong);
+    /// 3. balanceable but the primal simplex cannot say how cheaply: the walk's vertex again,
+    ///    from a cold start, accepted if it leaves `Q*` by at most `GAP_TOL` (then
+    ///    `u / (1 + violation)` is feasible for (24), so `s` is within `GAP_TOL` of the optimum:
+    ///    seed 87375, 2.8e-9); otherwise `Failed`.
+    fn vertex(&mut self, outcome: Outcome, c: &V6) -> Result<Vertex, DistributeError> {
+        if outcome == Outcome::Optimal && self.lp.violation() <= self.lp.violation_tolerance() {
+            return Ok(Vertex::Optimal { inside: true });
+        }
+        let repaired = self
+            .lp
+            .repair(c)
+            .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
+        match repaired {
+            Some(Outcome::Optimal) => Ok(Vertex::Optimal { inside: false }),
+            Some(Outcome::Unbounded) => Ok(Vertex::Infeasible),
+            None if !self.within_cone(c) => Ok(Vertex::Infeasible),
+            None => {
+                self.lp.reset();
+                let again = self.lp.solve(c).ok();
+                let by = self.lp.violation();
+                if again != Some(Outcome::Optimal) || by > GAP_TOL {
+                    return Err(self.failed(format!(
+                        "the optimal vertex leaves Q* by {by:e} and the primal simplex could not repair it"
+                    )));
+                }
+                Ok(Vertex::Optimal { inside: false })
+            }
+        }
+    }
+
+    /// Steps 3-4 on the vertex: `W_1` on `H`, `lambda_1` from eq. (20) (corrected if negative),
+    /// then, while the wrench is not balanced to `RESIDUAL_TOL`, in this order: refinement on
+    /// the active columns; NNLS on the whole face; and if the face itself is wrong (a warm
+    /// walk's vertex whose multipliers lost their digits, `inside` and not yet repaired), once
+    /// more from the primal simplex's vertex. Returns whether eq. (20) needed the correction;
+    /// `pivots` gains the primal simplex's.
+    fn face_lambda(
+        &mut self,
+        scaled: &V6,
+        c: &V6,
+        inside: bool,
+        pivots: &mut u64,
+    ) -> Result<bool, DistributeError> {
+        let mut corrected = self.step4_lambda(scaled);
+        if self.step4 == Step4::Paper && corrected {
+            return Ok(corrected);
+        }
+        let mut rel = self.refine(scaled);
+        if rel > RESIDUAL_TOL {
+            rel = rel.min(self.on_face(scaled));
+        }
+        if rel > RESIDUAL_TOL && inside {
+            let repaired = self
+                .lp
+                .repair(c)
+                .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
+            if repaired == Some(Outcome::Optimal) {
+                *pivots += self.lp.pivots();
+                corrected = self.step4_lambda(scaled);
+                rel = self.refine(scaled);
+                if rel > RESIDUAL_TOL {
+                    rel = rel.min(self.on_face(scaled));
+                }
+            }
+        }
+        if rel > RESIDUAL_TOL {
+            return Err(self.failed(format!(
+                "Step 4 balances the wrench only to {rel:e} (relative)"
+            )));
+        }
+        Ok(corrected)
+    }
+
     /// "Cannot be balanced", with the certificate that proves it where one is found
     /// ([`sfc_core::linearized_certificate`]: the walk's vertex `u_b` when the optimum is past
     /// the amplification limit, the ray of the wrench's component outside the row space of a
@@ -435,79 +527,14 @@ impl Distributor for Polar {
         if large && self.warm {
             self.start.record(warm, self.lp.work() as f64);
         }
-        // Optimality check on Step 3's pass: u_b must lie in Q* (22). A walk that ends outside
-        // it, or reports "unbounded", may have passed a constraint whose pivot was below its
-        // tolerance (columns over many decades); the primal simplex, which prices every
-        // constraint, decides: it repairs the vertex, or confirms "cannot be balanced".
-        let inside =
-            outcome == Outcome::Optimal && self.lp.violation() <= self.lp.violation_tolerance();
-        if !inside {
-            let repaired = self
-                .lp
-                .repair(&c)
-                .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
-            match repaired {
-                Some(Outcome::Optimal) => {}
-                // The primal simplex's phase 1 cannot carry the wrench: cannot be balanced (a
-                // walk that ended just outside Q*: robustness soak, seed 66872).
-                Some(Outcome::Unbounded) => {
-                    return Err(self.infeasible(&original));
-                }
-                // Undecided: the distance of the wrench from the cone of W decides (robustness
-                // soak, seed 66872: the primal simplex's basis lost its digits; seed 260234: a
-                // warm walk's "unbounded" was wrong).
-                None if !self.within_cone(&c) => {
-                    return Err(self.infeasible(&original));
-                }
-                // Balanceable, but the primal simplex cannot say how cheaply: the walk's vertex
-                // again, from a cold start, accepted if it leaves Q* by at most GAP_TOL: then
-                // u / (1 + violation) is feasible for (24), so s is within GAP_TOL of the
-                // optimum (robustness soak, seed 87375: 2.8e-9).
-                None => {
-                    self.lp.reset();
-                    let again = self.lp.solve(&c).ok();
-                    // The cold walk's vertex, if it is (nearly) inside Q*.
-                    let by = self.lp.violation();
-                    if again != Some(Outcome::Optimal) || by > GAP_TOL {
-                        return Err(self.failed(format!(
-                            "the optimal vertex leaves Q* by {by:e} and the primal simplex could not repair it"
-                        )));
-                    }
-                }
-            }
-        }
+        // Step 3's check of the vertex (with its fallback), then Steps 3-4 on it.
+        let inside = match self.vertex(outcome, &c)? {
+            Vertex::Optimal { inside } => inside,
+            Vertex::Infeasible => return Err(self.infeasible(&original)),
+        };
         let mut pivots = self.lp.pivots();
-        // Steps 3-4: W_1 on H, lambda_1 from eq. (20) (corrected if negative), refined; on the
-        // whole face by NNLS if that does not balance the wrench; and if the face itself is
-        // wrong (a warm walk's vertex whose multipliers lost their digits), once more from the
-        // primal simplex's vertex.
         let scaled: V6 = std::array::from_fn(|i| c[i] * self.lp.scale()[i]);
-        let mut corrected = self.step4_lambda(&scaled);
-        if self.step4 == Step4::Corrected || !corrected {
-            let mut rel = self.refine(&scaled);
-            if rel > RESIDUAL_TOL {
-                rel = rel.min(self.on_face(&scaled));
-            }
-            if rel > RESIDUAL_TOL && inside {
-                let repaired = self
-                    .lp
-                    .repair(&c)
-                    .map_err(|e| self.failed(format!("primal simplex: {e}")))?;
-                if repaired == Some(Outcome::Optimal) {
-                    pivots += self.lp.pivots();
-                    corrected = self.step4_lambda(&scaled);
-                    rel = self.refine(&scaled);
-                    if rel > RESIDUAL_TOL {
-                        rel = rel.min(self.on_face(&scaled));
-                    }
-                }
-            }
-            if rel > RESIDUAL_TOL {
-                return Err(self.failed(format!(
-                    "Step 4 balances the wrench only to {rel:e} (relative)"
-                )));
-            }
-        }
+        let corrected = self.face_lambda(&scaled, &c, inside, &mut pivots)?;
         // Where |u_b| is large the face tolerance is loose (1e-13 |w| |u_b|), and lambda may use
         // columns that are not quite on H: then s = 1^T lambda exceeds u_b^T c by their slack.
         // Once more on the columns within round-off of H (robustness soak, seed 171557: 1.5e-6).
