@@ -154,17 +154,7 @@ pub(crate) fn cross(
     c: &V6,
     set: &mut ActiveSet,
 ) -> Option<super::active::Answer> {
-    let mut s = Vec::new();
-    let mut z = Vec::new();
-    each_block!(ref blocks, b => {
-        let mut sb = [0.0; 4];
-        let mut zb = [0.0; 4];
-        sb[..b.s().len()].copy_from_slice(b.s());
-        zb[..b.z().len()].copy_from_slice(b.z());
-        s.push(sb);
-        z.push(zb);
-    });
-    set.solve_from(x, &s, &z, c)
+    set.solve_from(x, &blocks.slacks(), &blocks.multipliers(), c)
 }
 
 fn norm(v: &V6) -> f64 {

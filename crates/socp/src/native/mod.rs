@@ -163,13 +163,23 @@ impl Blocks {
     /// Every block's multipliers (zero-padded to 4), in [`each_block`]'s order.
     fn multipliers(&self) -> Vec<[f64; 4]> {
         let mut out = Vec::with_capacity(self.len());
-        each_block!(ref self, b => {
-            let mut z = [0.0; 4];
-            z[..b.z().len()].copy_from_slice(b.z());
-            out.push(z);
-        });
+        each_block!(ref self, b => out.push(padded(b.z())));
         out
     }
+
+    /// Every block's slack `s = e - A u` (zero-padded to 4), in [`each_block`]'s order.
+    fn slacks(&self) -> Vec<[f64; 4]> {
+        let mut out = Vec::with_capacity(self.len());
+        each_block!(ref self, b => out.push(padded(b.s())));
+        out
+    }
+}
+
+/// A block's vector of dimension at most 4, zero-padded.
+fn padded(v: &[f64]) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    out[..v.len()].copy_from_slice(v);
+    out
 }
 
 /// Grasps of at least this many blocks run the interior point on a working set first.
