@@ -8,10 +8,9 @@
 //!   project's reductions); reports every disagreement, fails if there is one.
 
 mod check;
-mod findings;
 
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use sfc_report::progress::Bar;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -58,46 +57,6 @@ enum Task {
     },
 }
 
-/// indicatif behind the study's progress trait.
-struct Bar {
-    bar: ProgressBar,
-    started: Instant,
-}
-
-impl sfc_study::Progress for Bar {
-    fn stage(&self, name: &str, total: u64) {
-        let line = format!(
-            "[{:>6.1} s] {name}: {total} steps",
-            self.started.elapsed().as_secs_f64()
-        );
-        if self.bar.is_hidden() {
-            // Not a terminal (CI logs): indicatif draws nothing, so say the stage plainly.
-            eprintln!("{line}");
-        } else {
-            self.bar.println(line);
-        }
-        self.bar.set_length(total);
-        self.bar.set_position(0);
-        self.bar.set_message(name.to_string());
-    }
-    fn tick(&self) {
-        self.bar.inc(1);
-    }
-}
-
-fn bar() -> Bar {
-    let bar = ProgressBar::new(0);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{msg:32} [{elapsed_precise}] {wide_bar} {pos}/{len} (eta {eta})",
-    ) {
-        bar.set_style(style);
-    }
-    Bar {
-        bar,
-        started: Instant::now(),
-    }
-}
-
 fn workspace_root() -> PathBuf {
     // xtask/ is one level below the root.
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -126,14 +85,14 @@ fn main() -> ExitCode {
             backend,
             exact,
         } => {
-            let progress = bar();
+            let progress = Bar::new();
             let started = Instant::now();
             let r = if exact {
                 sfc_study::soak::run_exact(first, cases, &progress)
             } else {
                 sfc_study::soak::run(first, cases, &backend, &progress)
             };
-            progress.bar.finish_and_clear();
+            progress.finish();
             if exact {
                 println!(
                     "soak --exact: seeds {first}..{}: {} cases, {} wrenches through socp native and \
@@ -228,31 +187,43 @@ fn reproduce(quick: bool, dir: &std::path::Path, committed: bool) -> Result<(), 
     } else {
         sfc_study::Config::full()
     };
-    let bar = ProgressBar::new(0);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{msg:32} [{elapsed_precise}] {wide_bar} {pos}/{len} (eta {eta})",
-    ) {
-        bar.set_style(style);
-    }
-    let progress = Bar {
-        bar,
-        started: Instant::now(),
-    };
+    let progress = Bar::new();
     let study = sfc_study::run(&config, &progress);
-    progress.bar.finish_and_clear();
-    let elapsed = progress.started.elapsed();
-    let mut files = sfc_report::write_csv(&study, dir).map_err(|e| e.to_string())?;
-    files.extend(sfc_report::write_charts(&study, dir).map_err(|e| e.to_string())?);
-    let readme = findings::readme(&study, quick, elapsed);
-    let path = dir.join("README.md");
-    std::fs::write(&path, readme).map_err(|e| format!("{}: {e}", path.display()))?;
-    files.push(path);
+    progress.finish();
+    let elapsed = progress.elapsed();
+    let features = if cfg!(feature = "highs") {
+        " --features highs"
+    } else {
+        ""
+    };
+    let q = if quick { " --quick" } else { "" };
+    let prov = sfc_report::Provenance {
+        command: format!("cargo run --release -p xtask{features} -- reproduce{q}"),
+        note: Some(format!(
+            "(`cargo xtask reproduce{q}` is the same without HiGHS, which needs cmake and libclang-dev.)"
+        )),
+        revision: git_revision(),
+        quick,
+        elapsed,
+    };
+    let mut files = sfc_report::write_reports(&study, dir, &prov).map_err(|e| e.to_string())?;
     if committed && !quick {
-        files.push(update_headline(&findings::headline(&study))?);
+        files.push(update_headline(&sfc_report::findings::headline(&study))?);
     }
     for f in &files {
         eprintln!("wrote {}", f.display());
     }
     eprintln!("study took {:.1} s", elapsed.as_secs_f64());
     Ok(())
+}
+
+/// The workspace's git revision, short.
+fn git_revision() -> Option<String> {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(workspace_root())
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
 }

@@ -29,6 +29,7 @@ mod inspect;
 mod recommend;
 mod scenario;
 pub mod solve;
+mod study;
 
 pub use closure::closure_report;
 pub use input::Failure;
@@ -38,6 +39,7 @@ pub use solve::{Method, Output, Point, SendSolver, SolveSpec, Solver};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -116,9 +118,43 @@ enum Command {
         )]
         max_edges: usize,
     },
+    /// The swept-(J, K) study on your own files: accuracy against the exact answer and cost of
+    /// every cell, the recommended (J, K) per tolerance, charts and a README, written into DIR.
+    Study {
+        /// Scenario files, each one set (`.jsonl` or `.ndjson`: one scenario object per line,
+        /// a grasp database as one set); `-` for standard input.
+        #[arg(required = true)]
+        files: Vec<String>,
+        /// The folder to write (made if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// The grid: quick (J = 3, 4, 8, 10; K = 1, 2; short timings) or full (J = 3..64,
+        /// K = 1..8).
+        #[arg(long, value_enum, default_value_t = GridArg::Full)]
+        grid: GridArg,
+        /// J values, replacing the grid's (a comma list: 4,8,16).
+        #[arg(long, value_delimiter = ',', num_args = 0.., allow_negative_numbers = true)]
+        j: Option<Vec<i64>>,
+        /// K values, replacing the grid's (soft-elliptic contacts only; a comma list: 1,2).
+        #[arg(long, value_delimiter = ',', num_args = 0.., allow_negative_numbers = true)]
+        k: Option<Vec<i64>>,
+        /// Methods to time, by their names in sweep.csv (polar, polar-warm, l1lp-microlp,
+        /// l1lp-clarabel, socp, socp-clarabel, ...); polar and socp always run. Default: all.
+        #[arg(long, value_delimiter = ',', num_args = 0..)]
+        methods: Option<Vec<String>>,
+        /// Wrenches timed per set, evenly spaced (default: the grid's, 61 full, 11 quick).
+        #[arg(long = "timing-samples", allow_negative_numbers = true)]
+        timing_samples: Option<i64>,
+    },
     /// Scenario files of the paper's example.
     #[command(subcommand)]
     Scenario(ScenarioCommand),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum GridArg {
+    Quick,
+    Full,
 }
 
 /// `sfc solve`'s flags, shared with `sfc batch solve`.
@@ -307,6 +343,28 @@ fn dispatch(
             let s = input::load(&file, stdin)?;
             recommend_report(&file, &s.contacts, &s.wrenches, tolerance, exact, limits)?.to_string()
         }
+        Command::Study {
+            files,
+            out,
+            grid,
+            j,
+            k,
+            methods,
+            timing_samples,
+        } => study::study(
+            &study::Request {
+                files,
+                out,
+                full: grid == GridArg::Full,
+                j,
+                k,
+                methods,
+                timing_samples,
+            },
+            stdin,
+            progress,
+        )?
+        .to_string(),
         Command::Scenario(ScenarioCommand::Flask {
             points,
             model,
@@ -354,7 +412,7 @@ fn clap_error(e: &clap::Error) -> Outcome {
         return Outcome {
             code: 2,
             stdout: String::new(),
-            stderr: "error: a subcommand is required: inspect, closure, solve, recommend, batch or scenario (see `sfc --help`)\n".to_string(),
+            stderr: "error: a subcommand is required: inspect, closure, solve, recommend, batch, study or scenario (see `sfc --help`)\n".to_string(),
         };
     }
     // The message is the first paragraph (a missing argument's name is on the lines after the

@@ -516,3 +516,229 @@ fn batch_equals_one_file_at_a_time() {
         }
     }
 }
+
+/// The rows of a CSV file whose header starts with `columns`, as maps from column to field.
+fn csv_rows(
+    path: &std::path::Path,
+    columns: &[&str],
+) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).expect("the CSV file is written");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    assert!(
+        header.starts_with(columns),
+        "{}: header {header:?} does not start with {columns:?}",
+        path.display()
+    );
+    lines
+        .map(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            assert_eq!(fields.len(), header.len(), "{}: {l}", path.display());
+            header
+                .iter()
+                .zip(fields)
+                .map(|(h, f)| (h.to_string(), f.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+/// `sfc study` on two trajectories (the flask in both soft models) writes every file of its
+/// folder, and the excess it reports at the paper's cell (J = 10, K = 1) is the one `sfc solve`
+/// gives, polar against socp, on the same file.
+#[test]
+fn study_writes_every_file_and_its_paper_cell_equals_sfc_solve() {
+    let flask_text = flask_file("301");
+    let flask = write_temp("flask.json", &flask_text);
+    let other_text = String::from_utf8(json_ok(sfc(
+        &[
+            "scenario",
+            "flask",
+            "--points",
+            "61",
+            "--model",
+            "soft-elliptic",
+        ],
+        None,
+    )))
+    .expect("utf-8");
+    let other = write_temp("other.json", &other_text);
+    let out = flask.with_file_name("study-quick");
+    let _ = std::fs::remove_dir_all(&out);
+    let args = [
+        "study",
+        flask.to_str().expect("a path"),
+        other.to_str().expect("a path"),
+        "--out",
+        out.to_str().expect("a path"),
+        "--grid",
+        "quick",
+    ];
+    let v = json(&sfc(&args, None));
+    for name in [
+        "sweep.csv",
+        "recommend.csv",
+        "accuracy-vs-cost.svg",
+        "accuracy-vs-cost.png",
+        "bracket-vs-excess.svg",
+        "bracket-vs-excess.png",
+        "flask-forces.csv",
+        "fig3-flask-forces.svg",
+        "fig3-flask-forces.png",
+        "other-forces.csv",
+        "fig3-other-forces.svg",
+        "fig3-other-forces.png",
+        "README.md",
+    ] {
+        let path = out.join(name);
+        let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 0, "{} is missing or empty", path.display());
+        assert!(
+            v["files"]
+                .as_array()
+                .expect("files")
+                .iter()
+                .any(|f| f == name),
+            "stdout's files lack {name}"
+        );
+    }
+    let sweep = csv_rows(&out.join("sweep.csv"), sfc_report::csv::SWEEP_COLUMNS);
+    csv_rows(
+        &out.join("recommend.csv"),
+        sfc_report::csv::RECOMMEND_COLUMNS,
+    );
+    let forces = csv_rows(
+        &out.join("flask-forces.csv"),
+        sfc_report::csv::FLASK_COLUMNS,
+    );
+    assert_eq!(
+        forces.len(),
+        2 * 3 * 301,
+        "polar and socp, three fingers, every point"
+    );
+    let paper = sweep
+        .iter()
+        .find(|r| {
+            r["scenario"] == "flask"
+                && r["method"] == "polar"
+                && r["linearization"] == "paper"
+                && r["j"] == "10"
+                && r["k"] == "1"
+        })
+        .expect("the paper's cell is in the quick grid");
+    let s_of = |method: &str| -> Vec<f64> {
+        let v = json(&sfc(
+            &["solve", "-", "--method", method, "--j", "10", "--k", "1"],
+            Some(&flask_text),
+        ));
+        v["points"]
+            .as_array()
+            .expect("points")
+            .iter()
+            .map(|p| p["s"].as_f64().expect("every point solved"))
+            .collect()
+    };
+    let excess: Vec<f64> = s_of("polar")
+        .iter()
+        .zip(s_of("socp"))
+        .map(|(p, e)| p / e - 1.0)
+        .collect();
+    let number = |c: &str| paper[c].parse::<f64>().expect("a number");
+    let max = excess.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let median = sfc_study::stats::median(&excess).expect("points");
+    // Both are the same LP and SOCP optima, solved to 1e-9 relative or better.
+    assert!(
+        (number("excess_max") - max).abs() < 1e-8,
+        "{} vs {max}",
+        number("excess_max")
+    );
+    assert!(
+        (number("excess_median") - median).abs() < 1e-8,
+        "{} vs {median}",
+        number("excess_median")
+    );
+    assert_eq!(paper["accuracy_samples"], "301");
+    let readme = std::fs::read_to_string(out.join("README.md")).expect("README.md");
+    for section in [
+        "Recommended (J, K) per tolerance",
+        "Where linearizing stops paying",
+        "MuJoCo's and GraspIt!'s linearizations against the Pareto front",
+        "The forces along the trajectories",
+    ] {
+        assert!(readme.contains(section), "README.md lacks {section}");
+    }
+}
+
+/// `--j` and `--k` lists replace the grid's; a JSON Lines file is one set of many grasps (no
+/// trajectory of its own).
+#[test]
+fn study_with_j_and_k_lists_and_a_grasp_database() {
+    let elliptic = String::from_utf8(json_ok(sfc(
+        &[
+            "scenario",
+            "flask",
+            "--points",
+            "21",
+            "--model",
+            "soft-elliptic",
+        ],
+        None,
+    )))
+    .expect("utf-8");
+    let other = write_temp("lists-other.json", &elliptic);
+    let line: Value = serde_json::from_str(&flask_file("5")).expect("JSON");
+    let db: String = (0..3).map(|_| format!("{line}\n")).collect();
+    let db = write_temp("study-grasps.jsonl", &db);
+    let out = other.with_file_name("study-lists");
+    let _ = std::fs::remove_dir_all(&out);
+    let v = json(&sfc(
+        &[
+            "study",
+            other.to_str().expect("a path"),
+            db.to_str().expect("a path"),
+            "--out",
+            out.to_str().expect("a path"),
+            "--grid",
+            "quick",
+            "--j",
+            "4,8,16",
+            "--k",
+            "1,2",
+            "--methods",
+            "polar,l1lp-microlp",
+        ],
+        None,
+    ));
+    let sets = v["sets"].as_array().expect("sets");
+    assert_eq!(sets.len(), 2);
+    assert_eq!(sets[1]["set"], "study-grasps");
+    assert_eq!(sets[1]["grasps"], 3);
+    assert_eq!(sets[1]["wrenches"], 15);
+    let sweep = csv_rows(&out.join("sweep.csv"), sfc_report::csv::SWEEP_COLUMNS);
+    let mut cells: Vec<(String, String, String)> = sweep
+        .iter()
+        .filter(|r| r["method"] == "polar" && r["linearization"] == "paper")
+        .map(|r| (r["scenario"].clone(), r["j"].clone(), r["k"].clone()))
+        .collect();
+    cells.sort();
+    let mut expected = Vec::new();
+    for j in ["16", "4", "8"] {
+        expected.push(("study-grasps".to_string(), j.to_string(), "1".to_string()));
+    }
+    for j in ["16", "4", "8"] {
+        for k in ["1", "2"] {
+            expected.push(("lists-other".to_string(), j.to_string(), k.to_string()));
+        }
+    }
+    expected.sort();
+    assert_eq!(cells, expected);
+    // polar, l1lp-microlp and the exact reference (always run); polar-warm was not asked for.
+    assert!(sweep.iter().any(|r| r["method"] == "l1lp-microlp"));
+    assert!(sweep.iter().any(|r| r["method"] == "socp"));
+    assert!(!sweep.iter().any(|r| r["method"] == "polar-warm"));
+    assert!(out.join("lists-other-forces.csv").exists());
+    assert!(!out.join("study-grasps-forces.csv").exists());
+    for name in ["accuracy-vs-cost.png", "bracket-vs-excess.svg", "README.md"] {
+        assert!(out.join(name).exists(), "{name}");
+    }
+}

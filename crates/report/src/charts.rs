@@ -14,7 +14,7 @@ type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::Er
 /// One chart: drawn on any backend.
 pub trait Chart {
     /// The file name without extension.
-    fn name(&self) -> &'static str;
+    fn name(&self) -> String;
     /// Pixel size.
     fn size(&self) -> (u32, u32);
     /// Draws the chart on `root`.
@@ -171,6 +171,72 @@ fn model_color(model: &str) -> RGBColor {
     }
 }
 
+/// One series of the sweep's charts: the rows of one scenario and model.
+struct Series {
+    scenario: String,
+    model: String,
+    /// The legend's name: the model, or `scenario, model` on a chart of several scenarios.
+    name: String,
+    color: RGBColor,
+}
+
+impl Series {
+    fn holds(&self, r: &SweepRow) -> bool {
+        r.scenario == self.scenario && r.model == self.model
+    }
+}
+
+/// The series of `rows`: one per model coloured by model where the rows are of one scenario,
+/// else one per (scenario, model) in turn through the palette.
+fn series(rows: &[&SweepRow]) -> Vec<Series> {
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for r in rows {
+        let key = (r.scenario.clone(), r.model.clone());
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    let one = keys.iter().all(|k| k.0 == keys[0].0);
+    keys.into_iter()
+        .enumerate()
+        .map(|(i, (scenario, model))| Series {
+            name: if one {
+                model.clone()
+            } else {
+                format!("{scenario}, {model}")
+            },
+            color: if one {
+                model_color(&model)
+            } else {
+                PALETTE[i % PALETTE.len()]
+            },
+            scenario,
+            model,
+        })
+        .collect()
+}
+
+/// The scenarios a chart of the sweep draws: one, or `None` for every row.
+fn of_scenario(r: &SweepRow, scenario: Option<&str>) -> bool {
+    scenario.is_none_or(|s| r.scenario == s)
+}
+
+/// The title's name of what a chart of the sweep draws.
+fn scenario_title(rows: &[&SweepRow], scenario: Option<&str>) -> String {
+    match scenario {
+        Some(s) => s.to_string(),
+        None => {
+            let mut names: Vec<&str> = Vec::new();
+            for r in rows {
+                if !names.contains(&r.scenario.as_str()) {
+                    names.push(&r.scenario);
+                }
+            }
+            names.join(", ")
+        }
+    }
+}
+
 /// The paper's Fig. 1: the sections `S_l` (bicone, eq. 7) and `S_e` (ellipsoid, eq. 8) at
 /// `f_n = 1`, with the inscribed polytopes of the linearization, in normalized coordinates
 /// (`f_o / mu`, `f_t / mu`, `f_s / mu_s`), drawn from the edges the code actually uses.
@@ -206,8 +272,8 @@ fn polytope_faces(edges: &[[f64; 4]], n: usize) -> Vec<Vec<P3>> {
 }
 
 impl Chart for Fig1 {
-    fn name(&self) -> &'static str {
-        "fig1-linearization"
+    fn name(&self) -> String {
+        "fig1-linearization".to_string()
     }
     fn size(&self) -> (u32, u32) {
         (1400, 720)
@@ -344,19 +410,39 @@ impl Chart for Fig1 {
     }
 }
 
-/// The paper's Fig. 3: each finger's `f_n, f_o, f_t, f_s` along the flask trajectory, the polar
-/// method (`J = 10, K = 1`) solid and the exact SOCP dashed.
+/// The paper's Fig. 3: each finger's `f_n, f_o, f_t, f_s` along a trajectory, the polar
+/// method solid and the exact SOCP dashed: the flask (`J = 10, K = 1`), or a user's trajectory
+/// at its recommended cell.
 #[derive(Debug, Clone)]
 pub struct Fig3<'a> {
-    /// The rows of `flask-forces.csv`.
+    /// The rows of `flask-forces.csv` (or of a trajectory's forces).
     pub rows: &'a [FlaskRow],
     /// The model drawn.
     pub model: &'a str,
+    /// The file name without extension (`fig3-flask-forces` for the paper's figure).
+    pub name: String,
+    /// What is drawn, for the title: `the whirling flask (soft-linear model, mu = 0.2, ...)`.
+    pub what: String,
+    /// The polar method's cell, for the title and legend: `J = 10, K = 1`.
+    pub cell: String,
+}
+
+impl Fig3<'_> {
+    /// The paper's figure: the flask in `model` at `J = 10, K = 1`.
+    pub fn flask<'a>(rows: &'a [FlaskRow], model: &'a str) -> Fig3<'a> {
+        Fig3 {
+            rows,
+            model,
+            name: "fig3-flask-forces".to_string(),
+            what: format!("the whirling flask ({model} model, mu = 0.2, mu_s = 0.4 mm)"),
+            cell: "J = 10, K = 1".to_string(),
+        }
+    }
 }
 
 impl Chart for Fig3<'_> {
-    fn name(&self) -> &'static str {
-        "fig3-flask-forces"
+    fn name(&self) -> String {
+        self.name.clone()
     }
     fn size(&self) -> (u32, u32) {
         (1400, 950)
@@ -364,8 +450,8 @@ impl Chart for Fig3<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let root = root.titled(
             &format!(
-                "Fig. 3: finger forces on the whirling flask ({} model, mu = 0.2, mu_s = 0.4 mm): polar J = 10, K = 1 solid, exact SOCP dashed",
-                self.model
+                "Fig. 3: finger forces on {}: polar {} solid, exact SOCP dashed",
+                self.what, self.cell
             ),
             (FONT, 22),
         )?;
@@ -373,15 +459,17 @@ impl Chart for Fig3<'_> {
         type Component = (&'static str, &'static str, fn(&FlaskRow) -> f64);
         let comps: [Component; 4] = [
             ("normal force f_n", "f_n [N]", |r| r.f_n),
-            (
-                "tangential force f_o (along the flask axis)",
-                "f_o [N]",
-                |r| r.f_o,
-            ),
+            ("tangential force f_o", "f_o [N]", |r| r.f_o),
             ("tangential force f_t", "f_t [N]", |r| r.f_t),
             ("spin moment f_s", "f_s [N mm]", |r| r.f_s),
         ];
-        let t_max = rows.iter().map(|r| r.t).fold(0.0, f64::max).max(1e-9);
+        let t_min = rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min);
+        let t_min = if t_min.is_finite() { t_min } else { 0.0 };
+        let t_max = rows
+            .iter()
+            .map(|r| r.t)
+            .fold(t_min, f64::max)
+            .max(t_min + 1e-9);
         for (idx, (area, (title, unit, get))) in
             root.split_evenly((2, 2)).iter().zip(comps).enumerate()
         {
@@ -399,7 +487,7 @@ impl Chart for Fig3<'_> {
                 .margin(12)
                 .x_label_area_size(45)
                 .y_label_area_size(70)
-                .build_cartesian_2d(0.0..t_max, lo..hi)?;
+                .build_cartesian_2d(t_min..t_max, lo..hi)?;
             chart
                 .configure_mesh()
                 .x_desc("time t [s]")
@@ -411,8 +499,9 @@ impl Chart for Fig3<'_> {
                 .axis_desc_style((FONT, 16))
                 .light_line_style(BLACK.mix(0.05))
                 .draw()?;
-            for finger in 1..=3 {
-                let color = PALETTE[finger - 1];
+            let fingers = rows.iter().map(|r| r.finger).max().unwrap_or(0);
+            for finger in 1..=fingers {
+                let color = PALETTE[(finger - 1) % PALETTE.len()];
                 let pts = |method: &str| -> Vec<(f64, f64)> {
                     rows.iter()
                         .filter(|r| r.finger == finger && r.method == method)
@@ -422,7 +511,7 @@ impl Chart for Fig3<'_> {
                 let solid = color.stroke_width(2);
                 let s = chart.draw_series(LineSeries::new(pts("polar"), solid))?;
                 if idx == 0 {
-                    s.label(format!("finger {finger}, polar (J = 10, K = 1)"))
+                    s.label(format!("finger {finger}, polar ({})", self.cell))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], solid));
                 }
                 let dashed = color.mix(0.9).stroke_width(2);
@@ -466,37 +555,40 @@ fn sci(v: &f64) -> String {
     }
 }
 
-/// p95 excess against cost, one point per `(J, K)` cell of the polar method on the random
-/// families, Pareto fronts drawn, MuJoCo's and GraspIt!'s linearizations labelled.
+/// p95 excess against cost, one point per `(J, K)` cell of the polar method (the random
+/// families in reports/, a user's sets in `sfc study`), Pareto fronts drawn, MuJoCo's and
+/// GraspIt!'s linearizations labelled, the exact answer's time a dashed vertical line.
 #[derive(Debug, Clone)]
 pub struct AccuracyVsCost<'a> {
     /// The sweep's rows (those of `scenario`, method `polar`, are drawn).
     pub rows: &'a [SweepRow],
-    /// The scenario drawn.
-    pub scenario: &'a str,
+    /// The scenario drawn, `None` for every scenario of the rows (one series per set).
+    pub scenario: Option<&'a str>,
 }
 
 impl Chart for AccuracyVsCost<'_> {
-    fn name(&self) -> &'static str {
-        "accuracy-vs-cost"
+    fn name(&self) -> String {
+        "accuracy-vs-cost".to_string()
     }
     fn size(&self) -> (u32, u32) {
         (1500, 720)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let root = root.titled(
-            &format!(
-                "Accuracy against cost of the linearization ({} grasps, polar method): one point per (J, K)",
-                self.scenario
-            ),
-            (FONT, 24),
-        )?;
         let rows: Vec<SweepRow> = self
             .rows
             .iter()
-            .filter(|r| r.scenario == self.scenario && r.method == "polar")
+            .filter(|r| of_scenario(r, self.scenario) && r.method == "polar")
             .cloned()
             .collect();
+        let refs: Vec<&SweepRow> = rows.iter().collect();
+        let all = series(&refs);
+        let root = root.titled(
+            &format!(
+                "Accuracy against cost of the linearization ({} grasps, polar method): one point per (J, K)",
+                scenario_title(&refs, self.scenario)
+            ),
+            (FONT, 24),
+        )?;
         type Cost = fn(&SweepRow) -> Option<f64>;
         let panels: [(&str, &str, Cost); 2] = [
             (
@@ -513,12 +605,17 @@ impl Chart for AccuracyVsCost<'_> {
         let (ylo, yhi) = log_range(rows.iter().filter_map(|r| r.excess_p95));
         // The exact method's median time per model: cells right of it cost more than the exact
         // answer.
-        let exact: Vec<(String, f64)> = self
-            .rows
+        let exact: Vec<(&Series, f64)> = all
             .iter()
-            .filter(|r| r.scenario == self.scenario && r.method == "socp")
-            .filter_map(|r| Some((r.model.clone(), r.time_median_ns? / 1e3)))
-            .filter(|(_, t)| *t > 0.0)
+            .filter_map(|se| {
+                let t = self
+                    .rows
+                    .iter()
+                    .find(|r| se.holds(r) && r.method == "socp")?
+                    .time_median_ns?
+                    / 1e3;
+                (t > 0.0).then_some((se, t))
+            })
             .collect();
         for (pi, (area, (title, xdesc, cost))) in
             root.split_evenly((1, 2)).iter().zip(panels).enumerate()
@@ -546,12 +643,12 @@ impl Chart for AccuracyVsCost<'_> {
                 .light_line_style(BLACK.mix(0.05))
                 .draw()?;
             let front = sfc_study::recommend::pareto(&rows, cost);
-            for model in ["point", "soft-linear", "soft-elliptic"] {
-                let color = model_color(model);
+            for se in &all {
+                let color = se.color;
                 let pts: Vec<(f64, f64, bool)> = rows
                     .iter()
                     .zip(&front)
-                    .filter(|(r, _)| r.model == model)
+                    .filter(|(r, _)| se.holds(r))
                     .filter_map(|(r, f)| {
                         let (x, y) = (cost(r)?, r.excess_p95?);
                         (x > 0.0 && y > 0.0 && y.is_finite()).then_some((x, y, *f))
@@ -562,7 +659,7 @@ impl Chart for AccuracyVsCost<'_> {
                         pts.iter()
                             .map(|&(x, y, _)| Circle::new((x, y), 4, color.mix(0.55).filled())),
                     )?
-                    .label(format!("{model}: one cell (J, K)"))
+                    .label(format!("{}: one cell (J, K)", se.name))
                     .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.55).filled()));
                 let mut f: Vec<(f64, f64)> =
                     pts.iter().filter(|p| p.2).map(|p| (p.0, p.1)).collect();
@@ -570,7 +667,7 @@ impl Chart for AccuracyVsCost<'_> {
                 let style = color.stroke_width(2);
                 chart
                     .draw_series(LineSeries::new(f, style))?
-                    .label(format!("{model}: Pareto front"))
+                    .label(format!("{}: Pareto front", se.name))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
             // The named rows of popular tools: each label placed where it overlaps no other
@@ -578,8 +675,12 @@ impl Chart for AccuracyVsCost<'_> {
             let (xs, ys) = chart.plotting_area().get_pixel_range();
             let mut taken: Vec<Rect> = Vec::new();
             if pi == 0 {
-                let entries = 3 * 2 + exact.len();
-                let longest = "soft-elliptic: exact answer's time (native SOCP)".len();
+                let entries = all.len() * 2 + exact.len();
+                let longest = all
+                    .iter()
+                    .map(|se| format!("{}: exact answer's time (native SOCP)", se.name).len())
+                    .max()
+                    .unwrap_or(0);
                 taken.push(legend_box(&xs, &ys, entries, longest, 14));
             }
             for r in rows.iter().filter(|r| !r.label.is_empty()) {
@@ -589,8 +690,15 @@ impl Chart for AccuracyVsCost<'_> {
                 if !(x > 0.0 && y > 0.0 && y.is_finite()) {
                     continue;
                 }
+                let of = all
+                    .iter()
+                    .find(|se| se.holds(r))
+                    .map_or(r.model.as_str(), |se| se.name.as_str());
                 let name = match r.label.as_str() {
-                    "mujoco-condim4" => format!("MuJoCo pyramid ({})", r.model),
+                    "mujoco-condim4" => format!("MuJoCo pyramid ({of})"),
+                    "graspit" if all.iter().any(|se| se.scenario != all[0].scenario) => {
+                        format!("GraspIt! ellipsoid ({of})")
+                    }
                     "graspit" => "GraspIt! ellipsoid (20 edges)".to_string(),
                     other => other.to_string(),
                 };
@@ -610,8 +718,8 @@ impl Chart for AccuracyVsCost<'_> {
                     + Text::new(name, (dx, dy), (FONT, 14).into_font().color(&BLACK))])?;
             }
             if pi == 0 {
-                for (model, t) in &exact {
-                    let style = model_color(model).stroke_width(2);
+                for (se, t) in &exact {
+                    let style = se.color.stroke_width(2);
                     let dashes = (0..24).map(|k| {
                         let (a, b) = (ylo.ln(), yhi.ln());
                         let y0 = (a + (b - a) * (2 * k) as f64 / 48.0).exp();
@@ -620,7 +728,7 @@ impl Chart for AccuracyVsCost<'_> {
                     });
                     chart
                         .draw_series(dashes)?
-                        .label(format!("{model}: exact answer's time (native SOCP)"))
+                        .label(format!("{}: exact answer's time (native SOCP)", se.name))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], style));
                 }
                 legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
@@ -637,30 +745,31 @@ impl Chart for AccuracyVsCost<'_> {
 pub struct BracketVsExcess<'a> {
     /// The sweep's rows (those of `scenario`, method `polar`, are drawn).
     pub rows: &'a [SweepRow],
-    /// The scenario drawn.
-    pub scenario: &'a str,
+    /// The scenario drawn, `None` for every scenario of the rows (one series per set).
+    pub scenario: Option<&'a str>,
 }
 
 impl Chart for BracketVsExcess<'_> {
-    fn name(&self) -> &'static str {
-        "bracket-vs-excess"
+    fn name(&self) -> String {
+        "bracket-vs-excess".to_string()
     }
     fn size(&self) -> (u32, u32) {
         (1500, 720)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let root = root.titled(
-            &format!(
-                "Certified gap (circumscribed cones, no SOCP) against the true excess over the exact SOCP ({} grasps, polar method): one point per (J, K)",
-                self.scenario
-            ),
-            (FONT, 22),
-        )?;
         let rows: Vec<&SweepRow> = self
             .rows
             .iter()
-            .filter(|r| r.scenario == self.scenario && r.method == "polar")
+            .filter(|r| of_scenario(r, self.scenario) && r.method == "polar")
             .collect();
+        let all = series(&rows);
+        let root = root.titled(
+            &format!(
+                "Certified gap (circumscribed cones, no SOCP) against the true excess over the exact SOCP ({} grasps, polar method): one point per (J, K)",
+                scenario_title(&rows, self.scenario)
+            ),
+            (FONT, 22),
+        )?;
         type Pick = fn(&SweepRow) -> Option<(f64, f64)>;
         let panels: [(&str, &str, Pick); 2] = [
             ("largest over the wrenches", "max", |r| {
@@ -671,12 +780,12 @@ impl Chart for BracketVsExcess<'_> {
             }),
         ];
         let ok = |(x, y): (f64, f64)| x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite();
-        let all: Vec<(f64, f64)> = rows
+        let points: Vec<(f64, f64)> = rows
             .iter()
             .flat_map(|r| panels.iter().filter_map(|p| (p.2)(r)))
             .filter(|p| ok(*p))
             .collect();
-        let (lo, hi) = log_range(all.iter().flat_map(|p| [p.0, p.1]));
+        let (lo, hi) = log_range(points.iter().flat_map(|p| [p.0, p.1]));
         for (pi, (area, (title, stat, pick))) in
             root.split_evenly((1, 2)).iter().zip(panels).enumerate()
         {
@@ -701,11 +810,11 @@ impl Chart for BracketVsExcess<'_> {
                 .draw_series(LineSeries::new([(lo, lo), (hi, hi)], diag))?
                 .label("gap = excess (the certificate is exact)")
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], diag));
-            for model in ["point", "soft-linear", "soft-elliptic"] {
-                let color = model_color(model);
+            for se in &all {
+                let color = se.color;
                 let pts: Vec<(f64, f64)> = rows
                     .iter()
-                    .filter(|r| r.model == model)
+                    .filter(|r| se.holds(r))
                     .filter_map(|r| pick(r))
                     .filter(|p| ok(*p))
                     .collect();
@@ -714,7 +823,7 @@ impl Chart for BracketVsExcess<'_> {
                         pts.iter()
                             .map(|&(x, y)| Circle::new((x, y), 4, color.mix(0.6).filled())),
                     )?
-                    .label(format!("{model}: one cell (J, K)"))
+                    .label(format!("{}: one cell (J, K)", se.name))
                     .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.6).filled()));
             }
             if pi == 0 {
@@ -733,8 +842,8 @@ pub struct Scaling<'a> {
 }
 
 impl Chart for Scaling<'_> {
-    fn name(&self) -> &'static str {
-        "scaling"
+    fn name(&self) -> String {
+        "scaling".to_string()
     }
     fn size(&self) -> (u32, u32) {
         (1500, 760)

@@ -208,9 +208,14 @@ pub fn recommend(study: &Study) -> String {
 
 /// `flask-forces.csv`.
 pub fn flask(study: &Study) -> String {
+    forces(&study.flask)
+}
+
+/// Forces along a trajectory in the columns of `flask-forces.csv` ([`FLASK_COLUMNS`]).
+pub fn forces(rows: &[sfc_study::flask::FlaskRow]) -> String {
     table(
         FLASK_COLUMNS,
-        study.flask.iter().map(|r| {
+        rows.iter().map(|r| {
             vec![
                 r.t.field(),
                 r.method.field(),

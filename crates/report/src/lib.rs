@@ -18,6 +18,10 @@
 
 pub mod charts;
 pub mod csv;
+pub mod findings;
+pub mod progress;
+
+pub use findings::Provenance;
 
 use sfc_study::Study;
 use std::path::{Path, PathBuf};
@@ -38,7 +42,7 @@ pub enum ReportError {
     #[error("chart {chart}: {detail}")]
     Draw {
         /// The chart's name.
-        chart: &'static str,
+        chart: String,
         /// The backend's message.
         detail: String,
     },
@@ -82,16 +86,13 @@ pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportErr
     let mut out = Vec::new();
     out.extend(charts::write(&charts::Fig1 { j: 10, k: 3 }, dir)?);
     out.extend(charts::write(
-        &charts::Fig3 {
-            rows: &study.flask,
-            model: "soft-linear",
-        },
+        &charts::Fig3::flask(&study.flask, "soft-linear"),
         dir,
     )?);
     out.extend(charts::write(
         &charts::AccuracyVsCost {
             rows: &study.sweep,
-            scenario: "random",
+            scenario: Some("random"),
         },
         dir,
     )?);
@@ -104,9 +105,88 @@ pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportErr
     out.extend(charts::write(
         &charts::BracketVsExcess {
             rows: &study.sweep,
-            scenario: "random",
+            scenario: Some("random"),
         },
         dir,
+    )?);
+    Ok(out)
+}
+
+/// Everything of reports/: the four CSV files, the five charts and README.md (with the
+/// findings of [`findings::readme`]); returns the paths written.
+pub fn write_reports(
+    study: &Study,
+    dir: &Path,
+    prov: &Provenance,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut files = write_csv(study, dir)?;
+    files.extend(write_charts(study, dir)?);
+    files.push(write_file(
+        dir.join("README.md"),
+        &findings::readme(study, prov),
+    )?);
+    Ok(files)
+}
+
+/// The name of a user's trajectory's forces file: `<set>-forces.csv`.
+pub fn trajectory_csv(set: &str) -> String {
+    format!("{set}-forces.csv")
+}
+
+/// The name (without extension) of a user's trajectory's chart: `fig3-<set>-forces`.
+pub fn trajectory_chart(set: &str) -> String {
+    format!("fig3-{set}-forces")
+}
+
+/// The folder of `sfc study` on a user's files: `sweep.csv`, `recommend.csv`, the
+/// `accuracy-vs-cost` and `bracket-vs-excess` charts of every set, for each trajectory its
+/// forces (CSV and the Fig. 3 chart), and README.md ([`findings::user_readme`]); returns the
+/// paths written.
+pub fn write_user(
+    study: &Study,
+    dir: &Path,
+    prov: &Provenance,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = vec![
+        write_file(dir.join("sweep.csv"), &csv::sweep(study))?,
+        write_file(dir.join("recommend.csv"), &csv::recommend(study))?,
+    ];
+    for t in &study.trajectories {
+        out.push(write_file(
+            dir.join(trajectory_csv(&t.scenario)),
+            &csv::forces(&t.rows),
+        )?);
+    }
+    out.extend(charts::write(
+        &charts::AccuracyVsCost {
+            rows: &study.sweep,
+            scenario: None,
+        },
+        dir,
+    )?);
+    out.extend(charts::write(
+        &charts::BracketVsExcess {
+            rows: &study.sweep,
+            scenario: None,
+        },
+        dir,
+    )?);
+    for t in &study.trajectories {
+        let cell = findings::trajectory_cell(t);
+        out.extend(charts::write(
+            &charts::Fig3 {
+                rows: &t.rows,
+                model: &t.model,
+                name: trajectory_chart(&t.scenario),
+                what: format!("{} ({} model)", t.scenario, t.model),
+                cell,
+            },
+            dir,
+        )?);
+    }
+    out.push(write_file(
+        dir.join("README.md"),
+        &findings::user_readme(study, prov),
     )?);
     Ok(out)
 }

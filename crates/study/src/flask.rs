@@ -1,8 +1,10 @@
-//! The paper's Fig. 3: each finger's forces along the flask trajectory, polar method and exact SOCP.
+//! The paper's Fig. 3: each finger's forces along the flask trajectory (or a user's), polar
+//! method and exact SOCP.
 
 use crate::config::Config;
 use crate::sets::{flask_model, model_name};
-use sfc_core::{Distributor, Grasp, Linearization, Tolerance, verify};
+use crate::sweep::VERIFY_TOL;
+use sfc_core::{Contact, Distributor, Grasp, Linearization, Tolerance, Wrench, verify};
 use sfc_polar::Polar;
 use sfc_scenarios::flask;
 use sfc_scenarios::generate::ModelKind;
@@ -18,11 +20,12 @@ pub const PAPER_K: usize = 1;
 pub struct FlaskRow {
     /// Time (s).
     pub t: f64,
-    /// `soft-linear` or `soft-elliptic`.
+    /// `soft-linear` or `soft-elliptic` (a user's set: its model, or `mixed`).
     pub model: String,
-    /// `polar` (`J = 10, K = 1`) or `socp`.
+    /// `polar` (on the flask `J = 10, K = 1`; a user's trajectory: the recommended cell) or
+    /// `socp`.
     pub method: String,
-    /// Finger 1, 2 or 3 (the paper's numbering).
+    /// The finger (contact), from 1: on the flask 1, 2 or 3 in the paper's numbering.
     pub finger: usize,
     /// Normal force (N).
     pub f_n: f64,
@@ -37,8 +40,8 @@ pub struct FlaskRow {
 }
 
 /// Solves the flask trajectory (`config.flask_points`) in both soft models with the polar
-/// method (paper's `J`, `K`) and the SOCP; every answer passes `verify`, or the point is left out
-/// and counted in the second return value.
+/// method (paper's `J`, `K`) and the SOCP ([`forces`]); every answer passes `verify`, or the
+/// point is left out and counted in the second return value.
 pub fn run(config: &Config) -> (Vec<FlaskRow>, usize) {
     let mut rows = Vec::new();
     let mut failures = 0;
@@ -46,38 +49,59 @@ pub fn run(config: &Config) -> (Vec<FlaskRow>, usize) {
         let Some(model) = flask_model(kind) else {
             continue;
         };
-        let Ok(sc) = flask::scenario(config.flask_points, model) else {
+        let (Ok(sc), Ok(lin)) = (
+            flask::scenario(config.flask_points, model),
+            Linearization::new(PAPER_J, PAPER_K),
+        ) else {
             failures += 1;
             continue;
         };
-        let mut methods: Vec<(&str, Box<dyn Distributor>)> = Vec::new();
-        if let Ok(g) = Linearization::new(PAPER_J, PAPER_K)
-            .and_then(|lin| Grasp::new(sc.contacts.clone(), lin))
-        {
-            methods.push(("polar", Box::new(Polar::new(g))));
-        }
-        methods.push(("socp", Box::new(Native::new(sc.contacts.clone()))));
         let times = sc.times.clone().unwrap_or_default();
-        for (name, m) in &mut methods {
-            for (t, w) in times.iter().zip(&sc.wrenches) {
-                match m.distribute(w) {
-                    Ok(d) if verify(&sc.contacts, w, &d, Tolerance::uniform(1e-6)).is_ok() => {
-                        for (i, f) in d.forces.iter().enumerate() {
-                            rows.push(FlaskRow {
-                                t: *t,
-                                model: model_name(kind).to_string(),
-                                method: name.to_string(),
-                                finger: i + 1,
-                                f_n: f[0],
-                                f_o: f[1],
-                                f_t: f[2],
-                                f_s: f[3],
-                                s: d.s,
-                            });
-                        }
+        let (r, f) = forces(&sc.contacts, &sc.wrenches, &times, lin, model_name(kind));
+        rows.extend(r);
+        failures += f;
+    }
+    (rows, failures)
+}
+
+/// Every finger's forces along a trajectory (`times[i]` is the instant of `wrenches[i]`), by
+/// the polar method on `lin` and by the exact SOCP: the rows of the Fig. 3 chart, `model`
+/// naming the set's model. Every answer passes `verify`, or the point is left out of that
+/// method's rows and counted in the second return value.
+pub fn forces(
+    contacts: &[Contact],
+    wrenches: &[Wrench],
+    times: &[f64],
+    lin: Linearization,
+    model: &str,
+) -> (Vec<FlaskRow>, usize) {
+    let mut rows = Vec::new();
+    let mut failures = 0;
+    let mut methods: Vec<(&str, Box<dyn Distributor>)> = Vec::new();
+    match Grasp::new(contacts.to_vec(), lin) {
+        Ok(g) => methods.push(("polar", Box::new(Polar::new(g)))),
+        Err(_) => failures += wrenches.len(),
+    }
+    methods.push(("socp", Box::new(Native::new(contacts.to_vec()))));
+    for (name, m) in &mut methods {
+        for (t, w) in times.iter().zip(wrenches) {
+            match m.distribute(w) {
+                Ok(d) if verify(contacts, w, &d, Tolerance::uniform(VERIFY_TOL)).is_ok() => {
+                    for (i, f) in d.forces.iter().enumerate() {
+                        rows.push(FlaskRow {
+                            t: *t,
+                            model: model.to_string(),
+                            method: name.to_string(),
+                            finger: i + 1,
+                            f_n: f[0],
+                            f_o: f[1],
+                            f_t: f[2],
+                            f_s: f[3],
+                            s: d.s,
+                        });
                     }
-                    _ => failures += 1,
                 }
+                _ => failures += 1,
             }
         }
     }

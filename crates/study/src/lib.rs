@@ -39,6 +39,7 @@ pub mod soak;
 pub mod stats;
 pub mod sweep;
 pub mod timing;
+pub mod trajectory;
 
 pub use config::Config;
 pub use methods::Method;
@@ -66,6 +67,8 @@ impl Progress for Silent {
 pub struct Study {
     /// `reports/sweep.csv`.
     pub sweep: Vec<sweep::SweepRow>,
+    /// What each set of the sweep holds.
+    pub sets: Vec<sweep::SetSummary>,
     /// `reports/scaling.csv`.
     pub scaling: Vec<scaling::ScalingRow>,
     /// `reports/recommend.csv`.
@@ -76,27 +79,63 @@ pub struct Study {
     pub flask_failures: usize,
     /// The exact reference (native) against clarabel on a sample of every set.
     pub crosscheck: Vec<sweep::CrossCheck>,
+    /// A user's trajectories: the forces at the recommended cell against the exact answer.
+    pub trajectories: Vec<trajectory::Trajectory>,
 }
 
-/// Runs the whole study with every method compiled in.
+/// Runs the whole study on the built-in sets with every method compiled in: the sweep
+/// ([`sweep_sets`]), the flask's Fig. 3 forces and the scaling study.
 pub fn run(config: &Config, progress: &dyn Progress) -> Study {
     let methods = Method::all();
-    let sets = sets::sets(config);
-    let sweep = sweep::run(config, &sets, &methods, progress);
+    let mut study = sweep_sets(config, &sets::sets(config), &methods, progress);
+    progress.stage("flask forces", 1);
+    (study.flask, study.flask_failures) = flask::run(config);
+    progress.tick();
+    study.scaling = scaling::run(config, &methods, progress);
+    study
+}
+
+/// A user's study: the sweep of `sets` ([`sweep_sets`]) and, for every set that is one
+/// trajectory (one grasp whose wrenches have times), the forces along it at the recommended
+/// cell against the exact answer ([`trajectory::run`]).
+pub fn user(
+    config: &Config,
+    sets: &[sets::Set],
+    methods: &[Method],
+    progress: &dyn Progress,
+) -> Study {
+    let mut study = sweep_sets(config, sets, methods, progress);
+    progress.stage("forces along the trajectories", 1);
+    study.trajectories = trajectory::run(sets, &study.sweep, &study.recommend);
+    progress.tick();
+    study
+}
+
+/// What both front doors share: the sweep of `sets` with `methods` (the polar method, cold, and
+/// the native exact solver are always run: the accuracy pass and the reference are theirs),
+/// the exact reference against clarabel on a sample, and the recommendations.
+pub fn sweep_sets(
+    config: &Config,
+    sets: &[sets::Set],
+    methods: &[Method],
+    progress: &dyn Progress,
+) -> Study {
+    let mut methods = methods.to_vec();
+    for needed in [Method::PolarCold, Method::Socp("native")] {
+        if !methods.contains(&needed) {
+            methods.insert(0, needed);
+        }
+    }
+    let (sweep, summaries) = sweep::run(config, sets, &methods, progress);
     progress.stage("exact reference against clarabel (sample)", 1);
-    let crosscheck = sweep::crosscheck(&sets);
+    let crosscheck = sweep::crosscheck(sets);
     progress.tick();
     let recommend = recommend::recommend(&sweep);
-    progress.stage("flask forces", 1);
-    let (flask, flask_failures) = flask::run(config);
-    progress.tick();
-    let scaling = scaling::run(config, &methods, progress);
     Study {
         sweep,
-        scaling,
+        sets: summaries,
         recommend,
-        flask,
-        flask_failures,
         crosscheck,
+        ..Study::default()
     }
 }

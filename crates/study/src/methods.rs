@@ -26,6 +26,11 @@ impl Method {
         out
     }
 
+    /// The method compiled into this build whose [`Method::name`] is `name`.
+    pub fn named(name: &str) -> Option<Method> {
+        Method::all().into_iter().find(|m| m.name() == name)
+    }
+
     /// The name in the reports: `polar`, `polar-warm`, `l1lp-<backend>`, `socp` (the native
     /// backend, the study's reference) and `socp-<backend>` for the others.
     pub fn name(&self) -> String {

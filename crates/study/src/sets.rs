@@ -17,13 +17,17 @@ pub struct Instance {
     pub times: Option<Vec<f64>>,
 }
 
-/// A named set of grasps of one model.
+/// A named set of grasps.
 #[derive(Debug, Clone)]
 pub struct Set {
-    /// `flask` or `random`.
-    pub scenario: &'static str,
-    /// The friction model of every contact.
+    /// `flask` or `random` for the built-in sets; a user's set is named after its file.
+    pub scenario: String,
+    /// The friction model whose grid is swept: every contact's, or in a set that mixes models
+    /// the widest of them (soft-elliptic > soft-linear > point > frictionless), whose `K` is
+    /// then swept too.
     pub model: ModelKind,
+    /// The model's name in the reports ([`model_name`]), `mixed` in a set that mixes models.
+    pub model_label: &'static str,
     /// The grasps.
     pub instances: Vec<Instance>,
     /// For each instance, the indices of its wrenches that are timed: all of a timed random
@@ -77,8 +81,9 @@ pub fn sets(config: &Config) -> Vec<Set> {
         let step = (n / config.timing_flask_points.max(1)).max(1);
         let timing = (0..n).step_by(step).collect();
         out.push(Set {
-            scenario: "flask",
+            scenario: "flask".to_string(),
             model: kind,
+            model_label: model_name(kind),
             instances: vec![Instance {
                 contacts: s.contacts,
                 wrenches: s.wrenches,
@@ -126,8 +131,9 @@ pub fn sets(config: &Config) -> Vec<Set> {
             })
             .collect();
         out.push(Set {
-            scenario: "random",
+            scenario: "random".to_string(),
             model: kind,
+            model_label: model_name(kind),
             instances,
             timing,
         });
@@ -140,4 +146,59 @@ fn closed(contacts: &[Contact], lin: Linearization) -> bool {
         .ok()
         .and_then(|g| sfc_polar::force_closure(&g).ok())
         .is_some_and(|c| c.force_closure)
+}
+
+/// The rank of a kind in [`Set::model`]'s order: the widest cone section sweeps the most.
+fn width(kind: ModelKind) -> u8 {
+    match kind {
+        ModelKind::Frictionless => 0,
+        ModelKind::Point => 1,
+        ModelKind::SoftLinear => 2,
+        ModelKind::SoftElliptic => 3,
+    }
+}
+
+/// A user's set: the grasps of one file (a scenario, or a JSON Lines file of many), named
+/// `scenario`. Up to `timed` wrenches are timed, evenly spaced over the set's wrenches in
+/// order (grasp after grasp), so a trajectory keeps consecutive points together. `None` if the
+/// set holds no wrench.
+pub fn user(scenario: &str, instances: Vec<Instance>, timed: usize) -> Option<Set> {
+    let kinds: Vec<ModelKind> = instances
+        .iter()
+        .flat_map(|i| i.contacts.iter().map(|c| ModelKind::of(c.model())))
+        .collect();
+    let model = kinds.iter().copied().max_by_key(|k| width(*k))?;
+    let model_label = if kinds.iter().all(|k| *k == model) {
+        model_name(model)
+    } else {
+        "mixed"
+    };
+    let total: usize = instances.iter().map(|i| i.wrenches.len()).sum();
+    if total == 0 {
+        return None;
+    }
+    let t = timed.min(total);
+    // The q-th timed wrench is the (q * total / t)-th of the set.
+    let mut picks = (0..t).map(|q| q * total / t).peekable();
+    let mut first = 0;
+    let timing = instances
+        .iter()
+        .map(|inst| {
+            let end = first + inst.wrenches.len();
+            let mut mine = Vec::new();
+            while let Some(&p) = picks.peek().filter(|p| **p < end) {
+                mine.push(p - first);
+                picks.next();
+            }
+            first = end;
+            mine
+        })
+        .collect();
+    Some(Set {
+        scenario: scenario.to_string(),
+        model,
+        model_label,
+        instances,
+        timing,
+    })
 }

@@ -4,7 +4,7 @@
 use crate::Progress;
 use crate::config::Config;
 use crate::methods::Method;
-use crate::sets::{Set, model_name};
+use crate::sets::Set;
 use crate::stats;
 use crate::timing::{Budget, measure};
 use rayon::prelude::*;
@@ -97,6 +97,46 @@ pub fn exact(set: &Set) -> Exact {
     }
 }
 
+/// What a set holds and what the exact cones made of it (a user's study reports it per file).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetSummary {
+    /// The set's name.
+    pub scenario: String,
+    /// Its model, or `mixed`.
+    pub model: String,
+    /// Grasps.
+    pub grasps: usize,
+    /// The fewest and the most contacts of a grasp.
+    pub contacts: (usize, usize),
+    /// Wrenches, over every grasp.
+    pub wrenches: usize,
+    /// Wrenches that are timed.
+    pub timed: usize,
+    /// Whether the set is one trajectory (a single grasp with times).
+    pub trajectory: bool,
+    /// Wrenches the exact cones cannot balance (certified).
+    pub exact_infeasible: usize,
+    /// Wrenches on which the exact solver gave no certified answer.
+    pub exact_failures: usize,
+}
+
+impl SetSummary {
+    fn of(set: &Set, exact: &Exact) -> SetSummary {
+        let sizes = set.instances.iter().map(|i| i.contacts.len());
+        SetSummary {
+            scenario: set.scenario.clone(),
+            model: set.model_label.to_string(),
+            grasps: set.instances.len(),
+            contacts: (sizes.clone().min().unwrap_or(0), sizes.max().unwrap_or(0)),
+            wrenches: set.instances.iter().map(|i| i.wrenches.len()).sum(),
+            timed: set.timing.iter().map(Vec::len).sum(),
+            trajectory: set.instances.len() == 1 && set.instances[0].times.is_some(),
+            exact_infeasible: exact.infeasible,
+            exact_failures: exact.failures,
+        }
+    }
+}
+
 /// The native exact solver against clarabel (at `1e-12`) on a sample of a set: the study's
 /// reference checked by an independent conic solver.
 #[derive(Debug, Clone, PartialEq)]
@@ -153,8 +193,8 @@ pub fn crosscheck(sets: &[Set]) -> Vec<CrossCheck> {
                 })
                 .collect();
             CrossCheck {
-                scenario: set.scenario.to_string(),
-                model: model_name(set.model).to_string(),
+                scenario: set.scenario.clone(),
+                model: set.model_label.to_string(),
                 compared: parts.iter().map(|p| p.0).sum(),
                 infeasible: parts.iter().map(|p| p.1).sum(),
                 max_rel: parts.iter().map(|p| p.2).fold(0.0, f64::max),
@@ -291,15 +331,23 @@ impl Tally {
 fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRow {
     let model = set.model.with(1.0, 1.0).ok();
     let l = cell.zip(model).map(|(c, m)| c.lin.edges_per_contact(&m));
+    // ml: each contact's own edges (a set that mixes models has contacts of several sizes).
     let mut ml: Vec<usize> = set
         .instances
         .iter()
-        .map(|i| i.contacts.len() * l.unwrap_or(0))
+        .map(|i| {
+            cell.map_or(0, |c| {
+                i.contacts
+                    .iter()
+                    .map(|k| c.lin.edges_per_contact(k.model()))
+                    .sum()
+            })
+        })
         .collect();
     ml.sort_unstable();
     SweepRow {
-        scenario: set.scenario.to_string(),
-        model: model_name(set.model).to_string(),
+        scenario: set.scenario.clone(),
+        model: set.model_label.to_string(),
         j: cell.map(|c| c.lin.j()),
         k: cell.zip(model).map(|(c, m)| match c.lin.scheme() {
             Scheme::Paper => c.lin.k_for(&m),
@@ -410,13 +458,14 @@ fn timed(
 }
 
 /// The whole sweep: the SOCP reference of every set (parallel), the accuracy pass of every cell
-/// (parallel over cells), then the timings (one at a time). Rows in the order sets, cells, methods.
+/// (parallel over cells), then the timings (one at a time). Rows in the order sets, cells,
+/// methods; with them, each set's summary.
 pub fn run(
     config: &Config,
     sets: &[Set],
     methods: &[Method],
     progress: &dyn Progress,
-) -> Vec<SweepRow> {
+) -> (Vec<SweepRow>, Vec<SetSummary>) {
     progress.stage("exact SOCP reference", sets.len() as u64);
     let exacts: Vec<Exact> = sets
         .iter()
@@ -489,5 +538,10 @@ pub fn run(
             progress.tick();
         }
     }
-    rows
+    let summaries = sets
+        .iter()
+        .zip(&exacts)
+        .map(|(s, e)| SetSummary::of(s, e))
+        .collect();
+    (rows, summaries)
 }

@@ -46,6 +46,7 @@ fn sweep_rows() -> Vec<SweepRow> {
         ],
         &Silent,
     )
+    .0
 }
 
 #[test]
@@ -225,4 +226,32 @@ fn scaling_fits_every_method_and_every_answer_verifies() {
             .iter()
             .all(|r| r.slope.is_some() && r.slope_low <= r.slope)
     );
+}
+
+/// A user's set: timed wrenches evenly spaced over all its wrenches (grasp after grasp), a mix
+/// of models labelled `mixed` and swept on the widest model's grid, an empty set refused.
+#[test]
+fn a_users_set_spreads_its_timing_and_names_a_mix_of_models() {
+    use sfc_core::Model;
+    use sfc_scenarios::generate::ModelKind;
+    let linear = sfc_scenarios::flask::scenario(10, Model::SoftLinear { mu: 0.2, mu_s: 0.4 })
+        .expect("the flask");
+    let elliptic = sfc_scenarios::flask::scenario(4, Model::SoftElliptic { mu: 0.2, mu_s: 0.4 })
+        .expect("the flask");
+    let inst = |s: &sfc_scenarios::Scenario| sets::Instance {
+        contacts: s.contacts.clone(),
+        wrenches: s.wrenches.clone(),
+        times: s.times.clone(),
+    };
+    let set = sets::user("db", vec![inst(&linear), inst(&elliptic)], 7).expect("a set");
+    assert_eq!(set.model, ModelKind::SoftElliptic);
+    assert_eq!(set.model_label, "mixed");
+    // 14 wrenches, 7 timed: every second one, 0, 2, .., 12, across both grasps.
+    assert_eq!(set.timing, vec![vec![0, 2, 4, 6, 8], vec![0, 2]]);
+    let all = sets::user("one", vec![inst(&linear)], 50).expect("a set");
+    assert_eq!(all.model_label, "soft-linear");
+    assert_eq!(all.timing, vec![(0..10).collect::<Vec<_>>()]);
+    let mut empty = inst(&linear);
+    empty.wrenches.clear();
+    assert!(sets::user("none", vec![empty], 5).is_none());
 }
