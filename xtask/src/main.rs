@@ -99,8 +99,9 @@ fn main() -> ExitCode {
                      clarabel (tolerance 1e-12) in {:.0} s: {} optimal and equal (relative {:e}), of \
                      them {} where clarabel lies outside native's certified interval, {} infeasible \
                      for both, {} where clarabel is wrong or gives no answer and native's answer is \
-                     certified, {} disagreements; {} infeasible answers without an accepted \
-                     certificate",
+                     certified (of them {} where clarabel's forces balance only up to a residual \
+                     that native's certificate weighs at the limit), {} disagreements; {} \
+                     infeasible answers without an accepted certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -110,6 +111,7 @@ fn main() -> ExitCode {
                     r.certified,
                     r.infeasible,
                     r.clarabel_wrong,
+                    r.refuted,
                     r.disagreements.len(),
                     r.uncertified
                 );

@@ -33,18 +33,22 @@ pub fn parse(file: &str, text: &str) -> Result<Scenario, Failure> {
     Scenario::from_json(text).map_err(|e| input(format!("{file}: {e}")))
 }
 
-/// Reads the scenario file `file`, or standard input for `-`.
-pub fn load(file: &str, stdin: &mut dyn Read) -> Result<Scenario, Failure> {
-    let text = if file == "-" {
+/// The text of the scenario file `file`, or of standard input for `-`.
+pub fn read(file: &str, stdin: &mut dyn Read) -> Result<String, Failure> {
+    if file == "-" {
         let mut s = String::new();
         stdin
             .read_to_string(&mut s)
             .map_err(|e| input(format!("<stdin>: {e}")))?;
-        s
+        Ok(s)
     } else {
-        std::fs::read_to_string(file).map_err(|e| input(format!("{file}: {e}")))?
-    };
-    parse(file, &text)
+        std::fs::read_to_string(file).map_err(|e| input(format!("{file}: {e}")))
+    }
+}
+
+/// Reads the scenario file `file`, or standard input for `-`.
+pub fn load(file: &str, stdin: &mut dyn Read) -> Result<Scenario, Failure> {
+    parse(file, &read(file, stdin)?)
 }
 
 /// The linearization `(J, K)` (eq. 9-10), refused with the flag named (`--j`, `--k`).

@@ -57,19 +57,6 @@ fn set_name(file: &str) -> String {
     }
 }
 
-/// The text of `file` (standard input for `-`).
-fn read(file: &str, stdin: &mut dyn Read) -> Result<String, Failure> {
-    if file == "-" {
-        let mut s = String::new();
-        stdin
-            .read_to_string(&mut s)
-            .map_err(|e| input(format!("<stdin>: {e}")))?;
-        Ok(s)
-    } else {
-        std::fs::read_to_string(file).map_err(|e| input(format!("{file}: {e}")))
-    }
-}
-
 /// The grasps of one file, each validated; a refusal names the file, the line (JSON Lines) and
 /// the field.
 fn instances(file: &str, text: &str) -> Result<Vec<Instance>, Failure> {
@@ -229,7 +216,7 @@ pub(crate) fn study(req: &Request, stdin: &mut dyn Read, progress: bool) -> Resu
     }
     let mut sets: Vec<Set> = Vec::new();
     for file in &req.files {
-        let text = read(file, stdin)?;
+        let text = crate::input::read(file, stdin)?;
         let insts = instances(file, &text)?;
         let mut name = set_name(file);
         let base = name.clone();

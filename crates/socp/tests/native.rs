@@ -224,3 +224,34 @@ fn many_contacts_are_solved_on_a_working_set() {
     }
     assert!(working > 0, "the working set answered none");
 }
+
+/// Degenerate optima of the hard cases' rings (a pure moment on two or eight point contacts on a
+/// ring, soft fingers on a ring): the optimality conditions have no unique solution (`y` moves
+/// along an edge of optima), which the least-norm Newton step handles; native then answers,
+/// certified, what clarabel answers.
+#[test]
+fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
+    for (seed, wrench) in [(7824, 2), (10424, 2), (17664, 2), (29464, 2), (27609, 0)] {
+        let case = sfc_scenarios::hard::case(seed).expect("the case");
+        let w = case.wrenches[wrench];
+        let mut native = Native::new(case.contacts.clone());
+        let a = native
+            .distribute(&w)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        verify(&case.contacts, &w, &a, Tolerance::uniform(1e-8))
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let (lower, upper) = native.bounds().expect("certified bounds");
+        assert!(
+            upper - lower <= GAP_TOL * upper,
+            "seed {seed}: {lower} {upper}"
+        );
+        let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("built");
+        let b = clarabel.distribute(&w).expect("clarabel answers");
+        assert!(
+            (a.s - b.s).abs() <= 1e-6 * b.s,
+            "seed {seed}: native {} clarabel {}",
+            a.s,
+            b.s
+        );
+    }
+}

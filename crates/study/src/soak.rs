@@ -58,6 +58,13 @@ pub struct SoakReport {
     /// `verify` with a dual bound within `GAP_TOL`, or an infeasibility certificate that
     /// `sfc_core` accepts, against which clarabel's `s` is at or above the amplification limit).
     pub clarabel_wrong: u64,
+    /// In the exact soak: wrenches native finds infeasible (certificate accepted) that clarabel
+    /// balances below the amplification limit, where clarabel's forces leave an equilibrium
+    /// residual `r` (within `verify`'s tolerance) that the certificate `u` weighs at the limit:
+    /// since `-w^T u = sum_i f_i^T (G_i^T u) - r^T u <= s - r^T u` for forces in the cones, `-r^T u`
+    /// makes up what `s` lacks, so clarabel's forces balance the wrench only up to a residual
+    /// whose closing needs forces at the limit. Counted in `clarabel_wrong` too.
+    pub refuted: u64,
     /// Answers "cannot be balanced" that came without a certificate `sfc_core` accepts
     /// ([`sfc_core::certifies_infeasible_linearized`], or [`sfc_core::certifies_infeasible`] for
     /// the exact cones), summed over both methods.
@@ -110,6 +117,7 @@ struct Part {
     kappa_max: f64,
     certified: u64,
     clarabel_wrong: u64,
+    refuted: u64,
     uncertified: u64,
     false_infeasible: u64,
     false_feasible: u64,
@@ -126,6 +134,7 @@ impl Part {
         self.kappa_max = self.kappa_max.max(p.kappa_max);
         self.certified += p.certified;
         self.clarabel_wrong += p.clarabel_wrong;
+        self.refuted += p.refuted;
         self.uncertified += p.uncertified;
         self.false_infeasible += p.false_infeasible;
         self.false_feasible += p.false_feasible;
@@ -212,10 +221,17 @@ fn one_exact(seed: u64) -> Part {
                 }) && matches!(b, Err(_) | Ok(Some(_))) =>
             {
                 let limit = sfc_core::MAX_AMPLIFICATION * sfc_core::wrench_size(&case.contacts, w);
-                match b {
-                    Ok(Some(s)) if s < limit * (1.0 - SOAK_TOL) => push(format!(
-                        "native infeasible, clarabel {s:e} below the limit {limit:e}"
-                    )),
+                match (b, &c, native.certificate()) {
+                    (Ok(Some(s)), Ok(d), Some(u)) if s < limit * (1.0 - SOAK_TOL) => {
+                        if weighs_residual_at_limit(&case.contacts, w, d, &u) {
+                            part.refuted += 1;
+                            part.clarabel_wrong += 1;
+                        } else {
+                            push(format!(
+                                "native infeasible, clarabel {s:e} below the limit {limit:e}"
+                            ));
+                        }
+                    }
                     _ => part.clarabel_wrong += 1,
                 }
             }
@@ -223,6 +239,34 @@ fn one_exact(seed: u64) -> Part {
         }
     }
     part
+}
+
+/// Whether the certificate `u` (accepted: `-w^T u` at the amplification limit) refutes the
+/// distribution `d` that balances `w` only to `verify`'s tolerance: its residual
+/// `r = sum_i G_i f_i + w` carries, weighed by `u`, what `d`'s `s` lacks of `-w^T u`
+/// (`-r^T u >= -w^T u - s`, to a relative `SOAK_TOL` of `-w^T u`), the forces' own pairing with
+/// `u` staying within `s` (`sum_i f_i^T (G_i^T u) <= s`, as the cones promise).
+fn weighs_residual_at_limit(
+    contacts: &[sfc_core::Contact],
+    w: &sfc_core::Wrench,
+    d: &Distribution,
+    u: &sfc_core::Wrench,
+) -> bool {
+    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+    let mut r = [0.0; 6];
+    let mut paired = 0.0;
+    for (c, f) in contacts.iter().zip(&d.forces) {
+        let wf = c.wrench(f);
+        for (ri, x) in r.iter_mut().zip(&wf) {
+            *ri += x;
+        }
+        let g = c.dual(&uv);
+        paired += f.iter().zip(&g).map(|(a, b)| a * b).sum::<f64>();
+    }
+    let objective = -w.dot(u);
+    let weighed = -(0..6).map(|i| (r[i] + w[i]) * u[i]).sum::<f64>();
+    let slack = SOAK_TOL * objective.abs();
+    paired <= d.s + slack && weighed >= objective - d.s - slack
 }
 
 fn one(seed: u64, backend: &str) -> Part {
@@ -346,6 +390,7 @@ fn one(seed: u64, backend: &str) -> Part {
         kappa_max,
         certified: 0,
         clarabel_wrong: 0,
+        refuted: 0,
         uncertified,
         false_infeasible,
         false_feasible,
@@ -403,6 +448,7 @@ fn run_with(
     report.kappa_max = all.kappa_max;
     report.certified = all.certified;
     report.clarabel_wrong = all.clarabel_wrong;
+    report.refuted = all.refuted;
     report.uncertified = all.uncertified;
     report.false_infeasible = all.false_infeasible;
     report.false_feasible = all.false_feasible;

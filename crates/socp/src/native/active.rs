@@ -24,7 +24,12 @@
 //! in `y`, the `lambda_b` and the apex blocks' `z_b`, whose Jacobian is the symmetric matrix
 //! `[H, G; G^T, 0]`: `G` the gradients of the tight constraints, `H = sum lambda_b /
 //! |(A_b y)_t| A_t^T (I - t_b t_b^T) A_t` the curvature of the curved blocks. Newton's method
-//! converges to it quadratically from a start near it.
+//! converges to it quadratically from a start near it. At a degenerate optimum the Jacobian is
+//! singular: on a ring of contacts, or with fewer tight blocks than the rows' span has
+//! directions, `y` is not unique (an edge or face of optima), and with more tight blocks than
+//! the wrench needs the forces are not; each step is then the least-norm solution of the same
+//! system, which moves only along the directions the conditions pin down (Gauss-Newton), and
+//! converges as fast where the system is consistent, as it is at such an optimum.
 //!
 //! # The start
 //!
@@ -61,8 +66,9 @@ const MAX_NEWTON: u32 = 20;
 const MAX_ROUNDS: u32 = 8;
 
 /// A pivot of the Newton system below this fraction of the size of its entries (the largest
-/// gradient entry or curvature diagonal) is singular:
-/// the tight constraints' gradients are dependent, and the guessed set is not a vertex's.
+/// gradient entry or curvature diagonal) is singular (a degenerate optimum, or dependent tight
+/// constraints): the step is then the least-norm one, which leaves out the singular values
+/// below this fraction too.
 const PIVOT_TOL: f64 = 1e-12;
 
 /// The Newton iteration stops once its residuals are at round-off: the equilibrium rows below
@@ -638,81 +644,14 @@ impl ActiveSet {
         let mut delta = [0.0; MAX_UNKNOWNS];
         let mut taken = 0.0;
         let mut halvings = 0;
+        let mut sys = System::default();
         for step in 0..MAX_NEWTON {
-            let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
-            let mut rhs = [0.0; MAX_UNKNOWNS];
-            let mut rx: V6 = c.map(|v| -v);
-            let mut terms = 0.0;
-            let mut con = 0.0_f64;
-            let mut big = 0.0_f64;
-            for &(b, o) in &offsets {
-                let f = &self.faces[b];
-                let ay = f.times(&g.y);
-                // A curved or flat block's gradient and residual, and a curved one's curvature
-                // `lambda / rho (A_t^T A_t - p p^T)` as `(lambda / rho, p)`.
-                let (col, r, bend) = match g.states[b] {
-                    State::Flat(d) => {
-                        let col: V6 = std::array::from_fn(|i| {
-                            f.a[0][i] + if f.n == 2 { d * f.a[1][i] } else { 0.0 }
-                        });
-                        let r = ay[0] + if f.n == 2 { d * ay[1] } else { 0.0 } - 1.0;
-                        (col, r, None)
-                    }
-                    State::Curved => {
-                        let rho = tail(&ay, f.n);
-                        if rho.is_nan() || rho <= 0.0 {
-                            return None;
-                        }
-                        let t: [f64; 4] =
-                            std::array::from_fn(
-                                |k| if k >= 1 && k < f.n { ay[k] / rho } else { 0.0 },
-                            );
-                        let p: V6 = std::array::from_fn(|i| {
-                            (1..f.n).map(|k| t[k] * f.a[k][i]).sum::<f64>()
-                        });
-                        let col: V6 = std::array::from_fn(|i| f.a[0][i] + p[i]);
-                        (col, ay[0] + rho - 1.0, Some((g.z[b][0] / rho, p)))
-                    }
-                    State::Apex => {
-                        for k in 0..f.n {
-                            let zk = g.z[b][k];
-                            for i in 0..6 {
-                                rx[i] += zk * f.a[k][i];
-                                m[i][o + k] = f.a[k][i];
-                                big = big.max(f.a[k][i].abs());
-                            }
-                            terms += zk.abs() * dot6(&f.a[k], &f.a[k]).sqrt();
-                            let r = ay[k] - if k == 0 { 1.0 } else { 0.0 };
-                            rhs[o + k] = -r;
-                            con = con.max(r.abs());
-                        }
-                        continue;
-                    }
-                    State::Inactive => continue,
-                };
-                let lam = g.z[b][0];
-                for i in 0..6 {
-                    rx[i] += lam * col[i];
-                    m[i][o] = col[i];
-                    big = big.max(col[i].abs());
-                }
-                terms += lam.abs() * dot6(&col, &col).sqrt();
-                rhs[o] = -r;
-                con = con.max(r.abs());
-                if let Some((w, p)) = bend {
-                    for i in 0..6 {
-                        for j in 0..6 {
-                            m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
-                        }
-                    }
-                }
-            }
-            let res = rx.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-            let size = res / (1.0 + terms) + con;
+            self.assemble(g, c, &offsets, n, &mut sys)?;
+            let size = sys.res / (1.0 + sys.terms) + sys.con;
             if !size.is_finite() {
                 return None;
             }
-            if res <= NEWTON_TOL * (1.0 + terms) && con <= NEWTON_TOL {
+            if sys.res <= NEWTON_TOL * (1.0 + sys.terms) && sys.con <= NEWTON_TOL {
                 return Some(step);
             }
             // Round-off: the residual has stopped shrinking near the solution.
@@ -733,24 +672,147 @@ impl ActiveSet {
             }
             halvings = 0;
             last = size;
-            for i in 0..6 {
-                rhs[i] = -rx[i];
-                for j in 6..n {
-                    m[j][i] = m[i][j];
-                }
+            if !solve_in_place(&mut sys.m, &mut sys.rhs, n, sys.big) {
+                // Singular: the optimum is degenerate (its `y`, or its forces, are not unique:
+                // rings, and more tight blocks than the wrench needs). The step is then the
+                // least-norm solution of the same system.
+                self.assemble(g, c, &offsets, n, &mut sys)?;
+                delta = least_norm(&sys.m, &sys.rhs, n, sys.big)?;
+            } else {
+                delta = sys.rhs;
             }
-            for (i, row) in m.iter().enumerate().take(6) {
-                big = big.max(row[i].abs());
-            }
-            if !solve_in_place(&mut m, &mut rhs, n, big) {
-                return None;
-            }
-            delta = rhs;
             taken = 1.0;
             self.apply(g, &offsets, &delta, 1.0);
         }
         None
     }
+
+    /// The Newton system of the active set `offsets` (block, first unknown) at `g`, into `sys`:
+    /// the Jacobian `[H, G; G^T, 0]` in its leading `n x n` block and the right-hand side (minus
+    /// the residuals), with the residuals' sizes. `None` where a curved block's tail vanishes.
+    fn assemble(
+        &self,
+        g: &Guess,
+        c: &V6,
+        offsets: &[(usize, usize)],
+        n: usize,
+        sys: &mut System,
+    ) -> Option<()> {
+        let (m, rhs) = (&mut sys.m, &mut sys.rhs);
+        for row in m.iter_mut().take(n) {
+            row[..n].fill(0.0);
+        }
+        rhs[..n].fill(0.0);
+        let mut rx: V6 = c.map(|v| -v);
+        let mut terms = 0.0;
+        let mut con = 0.0_f64;
+        let mut big = 0.0_f64;
+        for &(b, o) in offsets {
+            let f = &self.faces[b];
+            let ay = f.times(&g.y);
+            // A curved or flat block's gradient and residual, and a curved one's curvature
+            // `lambda / rho (A_t^T A_t - p p^T)` as `(lambda / rho, p)`.
+            let (col, r, bend) = match g.states[b] {
+                State::Flat(d) => {
+                    let col: V6 = std::array::from_fn(|i| {
+                        f.a[0][i] + if f.n == 2 { d * f.a[1][i] } else { 0.0 }
+                    });
+                    let r = ay[0] + if f.n == 2 { d * ay[1] } else { 0.0 } - 1.0;
+                    (col, r, None)
+                }
+                State::Curved => {
+                    let rho = tail(&ay, f.n);
+                    if rho.is_nan() || rho <= 0.0 {
+                        return None;
+                    }
+                    let t: [f64; 4] =
+                        std::array::from_fn(|k| if k >= 1 && k < f.n { ay[k] / rho } else { 0.0 });
+                    let p: V6 =
+                        std::array::from_fn(|i| (1..f.n).map(|k| t[k] * f.a[k][i]).sum::<f64>());
+                    let col: V6 = std::array::from_fn(|i| f.a[0][i] + p[i]);
+                    (col, ay[0] + rho - 1.0, Some((g.z[b][0] / rho, p)))
+                }
+                State::Apex => {
+                    for k in 0..f.n {
+                        let zk = g.z[b][k];
+                        for i in 0..6 {
+                            rx[i] += zk * f.a[k][i];
+                            m[i][o + k] = f.a[k][i];
+                            big = big.max(f.a[k][i].abs());
+                        }
+                        terms += zk.abs() * dot6(&f.a[k], &f.a[k]).sqrt();
+                        let r = ay[k] - if k == 0 { 1.0 } else { 0.0 };
+                        rhs[o + k] = -r;
+                        con = con.max(r.abs());
+                    }
+                    continue;
+                }
+                State::Inactive => continue,
+            };
+            let lam = g.z[b][0];
+            for i in 0..6 {
+                rx[i] += lam * col[i];
+                m[i][o] = col[i];
+                big = big.max(col[i].abs());
+            }
+            terms += lam.abs() * dot6(&col, &col).sqrt();
+            rhs[o] = -r;
+            con = con.max(r.abs());
+            if let Some((w, p)) = bend {
+                for i in 0..6 {
+                    for j in 0..6 {
+                        m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
+                    }
+                }
+            }
+        }
+        let res = rx.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        for i in 0..6 {
+            rhs[i] = -rx[i];
+            for j in 6..n {
+                m[j][i] = m[i][j];
+            }
+        }
+        for (i, row) in m.iter().enumerate().take(6) {
+            big = big.max(row[i].abs());
+        }
+        (sys.res, sys.terms, sys.con, sys.big) = (res, terms, con, big);
+        Some(())
+    }
+}
+
+/// One Newton system ([`ActiveSet::assemble`]).
+#[derive(Default)]
+struct System {
+    m: [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    rhs: [f64; MAX_UNKNOWNS],
+    /// The largest equilibrium residual.
+    res: f64,
+    /// The forces' terms it is measured against.
+    terms: f64,
+    /// The largest constraint residual.
+    con: f64,
+    /// The size of the matrix's entries.
+    big: f64,
+}
+
+/// The least-norm solution of `m x = b` (leading `n x n` block) in the least-squares sense, by
+/// the singular value decomposition: directions whose singular value is below [`PIVOT_TOL`] of
+/// `scale` are left out. `None` if it is not finite.
+fn least_norm(
+    m: &[[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    b: &[f64; MAX_UNKNOWNS],
+    n: usize,
+    scale: f64,
+) -> Option<[f64; MAX_UNKNOWNS]> {
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| m[i][j]);
+    let rhs = nalgebra::DVector::from_fn(n, |i, _| b[i]);
+    let x = a.svd(true, true).solve(&rhs, PIVOT_TOL * scale).ok()?;
+    let mut out = [0.0; MAX_UNKNOWNS];
+    for (o, v) in out.iter_mut().zip(x.iter()) {
+        *o = *v;
+    }
+    out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
 /// Solves `m x = b` for the leading `n x n` block by Gaussian elimination with partial pivoting;
@@ -804,6 +866,23 @@ fn solve_in_place(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_singular_consistent_system_gets_its_least_norm_solution() {
+        // Rank 2 in 3 unknowns: x_0 + x_1 = 2 (twice) and x_2 = 1; every (t, 2 - t, 1) solves
+        // it, the least-norm one is (1, 1, 1).
+        let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        m[0][..3].copy_from_slice(&[1.0, 1.0, 0.0]);
+        m[1][..3].copy_from_slice(&[2.0, 2.0, 0.0]);
+        m[2][..3].copy_from_slice(&[0.0, 0.0, 1.0]);
+        let mut b = [0.0; MAX_UNKNOWNS];
+        b[..3].copy_from_slice(&[2.0, 4.0, 1.0]);
+        assert!(!solve_in_place(&mut m.clone(), &mut b.clone(), 3, 2.0));
+        let x = least_norm(&m, &b, 3, 2.0).expect("finite");
+        for (i, want) in [1.0, 1.0, 1.0].iter().enumerate() {
+            assert!((x[i] - want).abs() < 1e-14, "{x:?}");
+        }
+    }
 
     #[test]
     fn elimination_solves_a_permuted_system() {

@@ -495,13 +495,9 @@ impl Native {
         each_block!(blocks, b => all.extend_from_slice(b.rows()));
         let metric = Metric::new(&all);
         each_block!(blocks, b => b.set_rows(b.rows().map(|row| metric.row(&row))));
-        let active = if metric.rank == 6 {
-            let mut rows = Vec::new();
-            each_block!(blocks, b => rows.push(b.rows().to_vec()));
-            active::ActiveSet::new(&rows)
-        } else {
-            None
-        };
+        let mut rows = Vec::new();
+        each_block!(blocks, b => rows.push(b.rows().to_vec()));
+        let active = active::ActiveSet::new(&rows);
         Native {
             active,
             active_start: StartChoice::default(),
