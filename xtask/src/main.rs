@@ -100,8 +100,9 @@ fn main() -> ExitCode {
                      them {} where clarabel lies outside native's certified interval, {} infeasible \
                      for both, {} where clarabel is wrong or gives no answer and native's answer is \
                      certified (of them {} where clarabel's forces balance only up to a residual \
-                     that native's certificate weighs at the limit), {} disagreements; {} \
-                     infeasible answers without an accepted certificate",
+                     that native's certificate weighs at the limit), {} that neither backend \
+                     answers (listed below as undecided), {} disagreements; {} infeasible \
+                     answers without an accepted certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -112,6 +113,7 @@ fn main() -> ExitCode {
                     r.infeasible,
                     r.clarabel_wrong,
                     r.refuted,
+                    r.undecided.len(),
                     r.disagreements.len(),
                     r.uncertified
                 );
@@ -137,6 +139,12 @@ fn main() -> ExitCode {
                     r.false_feasible,
                     r.apart,
                     r.uncertified
+                );
+            }
+            for d in r.undecided.iter().take(50) {
+                println!(
+                    "  undecided: seed {} ({:?}) wrench {}: {}",
+                    d.seed, d.family, d.wrench, d.detail
                 );
             }
             for d in r.disagreements.iter().take(50) {

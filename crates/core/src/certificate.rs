@@ -191,11 +191,34 @@ pub fn linearized_certificate(grasp: &Grasp, w_ext: &Wrench, hints: &[Wrench]) -
     })
 }
 
+/// The linearization whose circumscribed cones give [`exact_certificate`] its last resort.
+const OUTER_J: usize = 16;
+/// See [`OUTER_J`].
+const OUTER_K: usize = 4;
+
 /// A certificate that `w_ext` cannot be balanced in the **exact** cones of `contacts`, from a
 /// method's evidence (`hints`, as for [`linearized_certificate`]), scaled onto the exact polar
 /// set (each contact's load [`crate::Model::polar_load`] at most 1) and accepted only if
-/// [`certifies_infeasible`] accepts it.
+/// [`certifies_infeasible`] accepts it. Failing the hints (a method's point of the polar set
+/// can be too long for its loads' round-off), the ray of the circumscribed cones
+/// (`J = 16, K = 4` scaled out, [`crate::Bound::Circumscribed`]) from [`linearized_certificate`]:
+/// they hold the exact cones, so their polar set lies inside the exact one, and a wrench they
+/// cannot balance the exact cones cannot either.
 pub fn exact_certificate(contacts: &[Contact], w_ext: &Wrench, hints: &[Wrench]) -> Option<Wrench> {
+    exact_from_hints(contacts, w_ext, hints).or_else(|| {
+        let outer = crate::Linearization::new(OUTER_J, OUTER_K)
+            .ok()?
+            .circumscribed();
+        let grasp = Grasp::new(contacts.to_vec(), outer).ok()?;
+        // The hints were tried already; the circumscribed cones' own ray (nonnegative least
+        // squares) is the new evidence.
+        let u = linearized_certificate(&grasp, w_ext, &[])?;
+        exact_from_hints(contacts, w_ext, &[u])
+    })
+}
+
+/// [`exact_certificate`]'s hints, each scaled onto the exact polar set and checked.
+fn exact_from_hints(contacts: &[Contact], w_ext: &Wrench, hints: &[Wrench]) -> Option<Wrench> {
     let limit = MAX_AMPLIFICATION * wrench_size(contacts, w_ext);
     hints.iter().find_map(|u| {
         let uv: [f64; 6] = std::array::from_fn(|i| u[i]);

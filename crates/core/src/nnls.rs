@@ -56,6 +56,11 @@ pub fn nnls(columns: &[Vec<f64>], b: &[f64]) -> Nnls {
     let tol = 1e-15 * (n as f64).sqrt();
     let solve_passive = |passive: &[bool]| -> Option<DVector<f64>> {
         let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
+        if idx.is_empty() {
+            // Every column released: the least squares over none is x = 0 (nalgebra has no SVD
+            // of an empty matrix).
+            return Some(DVector::zeros(n));
+        }
         let ap = DMatrix::from_fn(m, idx.len(), |i, k| a[(i, idx[k])]);
         let zp = ap.svd(true, true).solve(&bv, 1e-14).ok()?;
         let mut z = DVector::zeros(n);

@@ -79,6 +79,10 @@ pub struct SoakReport {
     pub false_feasible: u64,
     /// See `false_infeasible`.
     pub apart: u64,
+    /// In the exact soak: wrenches that neither backend answers (each gives an error: no
+    /// certified optimum and no accepted certificate), with both errors. Not disagreements:
+    /// neither says anything the other contradicts; listed so that they are seen.
+    pub undecided: Vec<Disagreement>,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
 }
@@ -118,6 +122,7 @@ struct Part {
     certified: u64,
     clarabel_wrong: u64,
     refuted: u64,
+    undecided: Vec<Disagreement>,
     uncertified: u64,
     false_infeasible: u64,
     false_feasible: u64,
@@ -135,6 +140,7 @@ impl Part {
         self.certified += p.certified;
         self.clarabel_wrong += p.clarabel_wrong;
         self.refuted += p.refuted;
+        self.undecided.extend(p.undecided);
         self.uncertified += p.uncertified;
         self.false_infeasible += p.false_infeasible;
         self.false_feasible += p.false_feasible;
@@ -144,15 +150,17 @@ impl Part {
 }
 
 /// The case of `seed`, or the part that says why there is none.
-fn case_of(seed: u64) -> Result<hard::HardCase, Part> {
-    hard::case(seed).map_err(|e| Part {
-        out: vec![Disagreement {
-            seed,
-            wrench: 0,
-            family: Family::ALL[(seed % 5) as usize],
-            detail: format!("case not built: {e}"),
-        }],
-        ..Part::default()
+fn case_of(seed: u64) -> Result<hard::HardCase, Box<Part>> {
+    hard::case(seed).map_err(|e| {
+        Box::new(Part {
+            out: vec![Disagreement {
+                seed,
+                wrench: 0,
+                family: Family::ALL[(seed % 5) as usize],
+                detail: format!("case not built: {e}"),
+            }],
+            ..Part::default()
+        })
     })
 }
 
@@ -160,7 +168,7 @@ fn case_of(seed: u64) -> Result<hard::HardCase, Part> {
 fn one_exact(seed: u64) -> Part {
     let case = match case_of(seed) {
         Ok(c) => c,
-        Err(p) => return p,
+        Err(p) => return *p,
     };
     let mut part = Part::default();
     let mut native = sfc_socp::Native::new(case.contacts.clone());
@@ -235,6 +243,12 @@ fn one_exact(seed: u64) -> Part {
                     _ => part.clarabel_wrong += 1,
                 }
             }
+            (Err(a), Err(b)) => part.undecided.push(Disagreement {
+                seed,
+                wrench: i,
+                family: case.family,
+                detail: format!("native {a}; clarabel {b}"),
+            }),
             (a, b) => push(format!("native {a:?}, clarabel {b:?}")),
         }
     }
@@ -391,6 +405,7 @@ fn one(seed: u64, backend: &str) -> Part {
         certified: 0,
         clarabel_wrong: 0,
         refuted: 0,
+        undecided: Vec::new(),
         uncertified,
         false_infeasible,
         false_feasible,
@@ -449,6 +464,8 @@ fn run_with(
     report.certified = all.certified;
     report.clarabel_wrong = all.clarabel_wrong;
     report.refuted = all.refuted;
+    report.undecided = all.undecided;
+    report.undecided.sort_by_key(|d| (d.seed, d.wrench));
     report.uncertified = all.uncertified;
     report.false_infeasible = all.false_infeasible;
     report.false_feasible = all.false_feasible;

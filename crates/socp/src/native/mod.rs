@@ -567,6 +567,25 @@ impl Native {
         Wrench::from_fn(|i, _| x[i] * self.scale[i])
     }
 
+    /// "Cannot be balanced" on the evidence of `y`, a point of the polar set (in the iteration's
+    /// coordinates) whose objective reaches the amplification limit: back in the original units
+    /// (`u = D x` has the loads of `y`, and `-w_ext^T u = scale c^T y`), scaled onto the exact
+    /// polar set with the objective at the limit (a point far beyond it has loads of round-off
+    /// size in the original units) and accepted only as the core's certificate
+    /// ([`sfc_core::exact_certificate`]); otherwise the decision is not proven and the answer is
+    /// a failure.
+    fn infeasible(&mut self, w_ext: &Wrench, y: &V6) -> DistributeError {
+        let u = self.original_units(y);
+        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
+        match self.certificate {
+            Some(_) => DistributeError::Infeasible,
+            None => failed(
+                "the iteration finds the wrench cannot be balanced, but no certificate of it holds \
+                 in the original units",
+            ),
+        }
+    }
+
     /// `D x` for a point `x` of the scaled rows' `u`-space.
     fn unscaled(&self, x: &V6) -> Wrench {
         Wrench::from_fn(|i, _| x[i] * self.scale[i])
@@ -802,7 +821,7 @@ impl Distributor for Native {
         let out = dot6(&outside, &outside).sqrt();
         if out > 0.0 {
             let u = self.unscaled(&outside.map(|v| v * MAX_AMPLIFICATION * size / (out * out)));
-            if sfc_core::certifies_infeasible(&self.contacts, w_ext, &u).is_ok() {
+            if let Some(u) = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]) {
                 self.certificate = Some(u);
                 return Err(DistributeError::Infeasible);
             }
@@ -833,10 +852,7 @@ impl Distributor for Native {
                 self.path = Some(Path::WorkingSet);
                 return Ok(self.optimum(lower, scale, counters));
             }
-            Some(Err(y)) => {
-                self.certificate = Some(self.original_units(&y));
-                return Err(DistributeError::Infeasible);
-            }
+            Some(Err(y)) => return Err(self.infeasible(w_ext, &y)),
             None => {}
         }
         let mut warm = self.choose_warm().then_some(WARM_THETA);
@@ -893,12 +909,7 @@ impl Distributor for Native {
                 };
                 Ok(self.optimum(lower, scale, counters))
             }
-            End::Infeasible(y) => {
-                // Back to the original units: u = D x has the loads of y, and
-                // -w_ext^T u = scale c^T y >= MAX_AMPLIFICATION |D w_ext|.
-                self.certificate = Some(self.original_units(&y));
-                Err(DistributeError::Infeasible)
-            }
+            End::Infeasible(y) => Err(self.infeasible(w_ext, &y)),
         }
     }
 }
