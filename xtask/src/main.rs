@@ -121,7 +121,8 @@ fn main() -> ExitCode {
                 println!(
                     "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
                  {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
-                 kappa up to {:.1e}), {} infeasible for both, {} disagreements ({} false infeasibles, \
+                 kappa up to {:.1e}), {} infeasible for both, {} that neither answers (listed below \
+                 as undecided), {} disagreements ({} false infeasibles, \
                  {} false feasibles, {} values apart, taking {backend} as the judge); {} infeasible \
                  answers without an accepted certificate",
                     first + cases,
@@ -134,6 +135,7 @@ fn main() -> ExitCode {
                     r.conditioned,
                     r.kappa_max,
                     r.infeasible,
+                    r.undecided.len(),
                     r.disagreements.len(),
                     r.false_infeasible,
                     r.false_feasible,

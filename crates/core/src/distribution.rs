@@ -47,6 +47,16 @@ pub enum DistributeError {
         /// What limit was hit.
         detail: String,
     },
+    /// The method finds that the wrench cannot be balanced, but none of its evidence makes a
+    /// certificate that [`crate::certifies_infeasible`] (exact cones) or
+    /// [`crate::certifies_infeasible_linearized`] accepts: the verdict is not proven, so it is not
+    /// given (nearly degenerate grasps, where the only certificates are as short as their own
+    /// round-off).
+    #[error("{method}: the wrench looks impossible to balance, but no certificate of it holds")]
+    Unproven {
+        /// The method's name.
+        method: String,
+    },
     /// The method failed for numerical reasons or its backend reported an error.
     #[error("{method}: {detail}")]
     Failed {

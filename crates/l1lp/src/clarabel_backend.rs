@@ -105,7 +105,8 @@ impl Distributor for Clarabel {
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         self.proof.clear();
         let result = self.decide(w_ext);
-        self.proof.prove(&self.grasp, &self.reduced, w_ext, result)
+        self.proof
+            .prove("l1lp-clarabel", &self.grasp, &self.reduced, w_ext, result)
     }
 
     fn certificate(&self) -> Option<Wrench> {

@@ -207,7 +207,8 @@ impl Distributor for Highs {
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         self.proof.clear();
         let result = self.decide(w_ext);
-        self.proof.prove(&self.grasp, &self.reduced, w_ext, result)
+        self.proof
+            .prove("l1lp-highs", &self.grasp, &self.reduced, w_ext, result)
     }
 
     fn certificate(&self) -> Option<Wrench> {

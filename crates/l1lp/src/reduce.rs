@@ -36,13 +36,14 @@ impl Proof {
         self.past_limit = None;
     }
 
-    /// A backend's `result` for `w_ext`, with "cannot be balanced" given its certificate
-    /// ([`sfc_core::linearized_certificate`], from the dual point of the optimal `lambda` when
-    /// the optimum is past the amplification limit, the ray of the wrench's component outside
-    /// the row space, or the wrench's least distance from the cone of `W`); `certificate` stays
-    /// `None` where none holds (the verdict stands uncertified).
+    /// A backend's (`method`'s) `result` for `w_ext`, with "cannot be balanced" given its
+    /// certificate ([`sfc_core::linearized_certificate`], from the dual point of the optimal
+    /// `lambda` when the optimum is past the amplification limit, the ray of the wrench's
+    /// component outside the row space, or the wrench's least distance from the cone of `W`).
+    /// Where none holds the verdict is not proven: [`DistributeError::Unproven`].
     pub fn prove(
         &mut self,
+        method: &str,
         grasp: &Grasp,
         reduced: &Reduced,
         w_ext: &Wrench,
@@ -57,6 +58,11 @@ impl Proof {
                 .collect();
             hints.push(reduced.space.outside_ray(w_ext));
             self.certificate = sfc_core::linearized_certificate(grasp, w_ext, &hints);
+            if self.certificate.is_none() {
+                return Err(DistributeError::Unproven {
+                    method: method.to_string(),
+                });
+            }
         }
         result
     }

@@ -459,16 +459,21 @@ impl Polar {
     /// "Cannot be balanced", with the certificate that proves it where one is found
     /// ([`sfc_core::linearized_certificate`]: the walk's vertex `u_b` when the optimum is past
     /// the amplification limit, the ray of the wrench's component outside the row space of a
-    /// rank-deficient `W`, else the ray of the wrench's least distance from the cone of `W`). Where none holds (on some degenerate
-    /// grasps the rays are too short for their round-off) the verdict stands uncertified:
-    /// [`Distributor::certificate`] is `None`.
+    /// rank-deficient `W`, else the ray of the wrench's least distance from the cone of `W`).
+    /// Where none holds (on some degenerate grasps the rays are too short for their round-off)
+    /// the verdict is not proven: [`DistributeError::Unproven`].
     fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
         let scale = self.lp.scale();
         let u = self.lp.u();
         let mut hints = vec![Wrench::from_fn(|i, _| u[i] * scale[i])];
         hints.extend(self.space.as_ref().map(|s| s.outside_ray(w_ext)));
         self.certificate = sfc_core::linearized_certificate(&self.grasp, w_ext, &hints);
-        DistributeError::Infeasible
+        match self.certificate {
+            Some(_) => DistributeError::Infeasible,
+            None => DistributeError::Unproven {
+                method: self.name.clone(),
+            },
+        }
     }
 
     fn failed(&self, detail: String) -> DistributeError {

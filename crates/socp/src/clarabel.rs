@@ -231,7 +231,7 @@ impl Clarabel {
     /// multipliers of the equality rows, either sign, which at an optimum past the amplification
     /// limit are LP (24)'s optimal `u` with the exact cones and at a primal-infeasible stop its
     /// Farkas ray; and the ray of the wrench's component outside the row space). Where none
-    /// holds, clarabel's decision is not proven and the answer is a failure, not "infeasible".
+    /// holds, clarabel's decision is not proven: [`DistributeError::Unproven`].
     fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
         let mut hints = vec![self.space.outside_ray(w_ext)];
         if let Some(solver) = &self.solver {
@@ -242,10 +242,9 @@ impl Clarabel {
         self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &hints);
         match self.certificate {
             Some(_) => DistributeError::Infeasible,
-            None => failed(
-                "clarabel finds the wrench cannot be balanced, but no certificate of it holds"
-                    .to_string(),
-            ),
+            None => DistributeError::Unproven {
+                method: "socp-clarabel".to_string(),
+            },
         }
     }
 }

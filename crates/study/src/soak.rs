@@ -79,9 +79,9 @@ pub struct SoakReport {
     pub false_feasible: u64,
     /// See `false_infeasible`.
     pub apart: u64,
-    /// In the exact soak: wrenches that neither backend answers (each gives an error: no
-    /// certified optimum and no accepted certificate), with both errors. Not disagreements:
-    /// neither says anything the other contradicts; listed so that they are seen.
+    /// Wrenches that neither method answers (each gives an error: no verified optimum and no
+    /// accepted certificate), with both errors. Not disagreements: neither says anything the
+    /// other contradicts; listed so that they are seen.
     pub undecided: Vec<Disagreement>,
     /// Everything else.
     pub disagreements: Vec<Disagreement>,
@@ -322,6 +322,7 @@ fn one(seed: u64, backend: &str) -> Part {
     };
     let mut polar = Polar::new(g.clone());
     let (mut false_infeasible, mut false_feasible, mut apart) = (0, 0, 0);
+    let mut undecided = Vec::new();
     let built = match backend {
         #[cfg(feature = "highs")]
         "highs-raw" => Some(Ok(
@@ -386,6 +387,12 @@ fn one(seed: u64, backend: &str) -> Part {
                 }
             }
             (Ok(None), Ok(None)) => inf += 1,
+            (Err(a), Err(b)) => undecided.push(Disagreement {
+                seed,
+                wrench: i,
+                family: case.family,
+                detail: format!("polar {a}; {backend} {b}"),
+            }),
             (p, l) => {
                 match (&p, &l) {
                     (Ok(None), Ok(Some(_))) => false_infeasible += 1,
@@ -405,7 +412,7 @@ fn one(seed: u64, backend: &str) -> Part {
         certified: 0,
         clarabel_wrong: 0,
         refuted: 0,
-        undecided: Vec::new(),
+        undecided,
         uncertified,
         false_infeasible,
         false_feasible,

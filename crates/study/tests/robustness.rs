@@ -2,7 +2,9 @@
 //! model mixed, `mu` 1e-3..10, `mu_s` 1e-3..1e3 mm, positions 1e-3..1e4 mm, wrenches 1e-9..1e6,
 //! coplanar, coincident, duplicated contacts and exact rings). Proptest with a fixed seed:
 //!
-//! - polar `s` = l1lp `s` (clarabel), and the two agree on which wrenches are infeasible;
+//! - polar `s` = l1lp `s` (clarabel), and the two agree on which wrenches are infeasible (a
+//!   verdict a method cannot prove, `DistributeError::Unproven`, is held to the same agreement:
+//!   on a nearly degenerate grasp one method may find a certificate the other misses);
 //!   microlp, whose simplex has absolute tolerances, answers the same `s` or says it failed
 //!   (`DistributeError::Failed`), never a wrong number or a wrong "infeasible";
 //! - socp `s` <= polar `s` (the linearized cones are inscribed), and a wrench the exact cones
@@ -42,7 +44,7 @@ fn s_of(
         Ok(d) => verify(contacts, w, &d, Tolerance::uniform(TOL))
             .map(|_| Some(d.s))
             .map_err(|e| format!("fails verify: {e}")),
-        Err(DistributeError::Infeasible) => Ok(None),
+        Err(DistributeError::Infeasible | DistributeError::Unproven { .. }) => Ok(None),
         Err(e) => Err(e.to_string()),
     }
 }
@@ -89,7 +91,7 @@ proptest! {
             let l = l.map_err(|e| TestCaseError::fail(format!("{:?} wrench {i}: clarabel {e}", case.family)))?;
             match (&x, p) {
                 (Err(DistributeError::Failed { .. }), _) => {}
-                (Err(DistributeError::Infeasible), None) => {}
+                (Err(DistributeError::Infeasible | DistributeError::Unproven { .. }), None) => {}
                 (Ok(d), Some(a)) => {
                     prop_assert!(close(d.s, a, TOL), "{:?} wrench {i}: microlp {:e} polar {a:e}", case.family, d.s);
                     prop_assert!(verify(&case.contacts, w, d, Tolerance::uniform(TOL)).is_ok(), "{:?} wrench {i}: microlp fails verify", case.family);
@@ -164,7 +166,7 @@ fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
             match (simplex.distribute(w), p) {
                 (Ok(d), Some(a)) => assert!(close(d.s, a, TOL), "seed {seed}: microlp {:e}", d.s),
                 (Err(DistributeError::Failed { .. }), _)
-                | (Err(DistributeError::Infeasible), None) => {}
+                | (Err(DistributeError::Infeasible | DistributeError::Unproven { .. }), None) => {}
                 other => panic!("seed {seed}: microlp {other:?}"),
             }
         }
@@ -192,7 +194,11 @@ fn fuzz_crash_00c9e407_huge_mu_balances_or_refuses() {
                 "{:?}",
                 verify(&s.contacts, w, &d, Tolerance::uniform(TOL))
             ),
-            Err(DistributeError::Infeasible | DistributeError::Failed { .. }) => {}
+            Err(
+                DistributeError::Infeasible
+                | DistributeError::Unproven { .. }
+                | DistributeError::Failed { .. },
+            ) => {}
             Err(e) => panic!("{e}"),
         }
     }

@@ -572,17 +572,16 @@ impl Native {
     /// (`u = D x` has the loads of `y`, and `-w_ext^T u = scale c^T y`), scaled onto the exact
     /// polar set with the objective at the limit (a point far beyond it has loads of round-off
     /// size in the original units) and accepted only as the core's certificate
-    /// ([`sfc_core::exact_certificate`]); otherwise the decision is not proven and the answer is
-    /// a failure.
+    /// ([`sfc_core::exact_certificate`]); otherwise the decision is not proven:
+    /// [`DistributeError::Unproven`].
     fn infeasible(&mut self, w_ext: &Wrench, y: &V6) -> DistributeError {
         let u = self.original_units(y);
         self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
         match self.certificate {
             Some(_) => DistributeError::Infeasible,
-            None => failed(
-                "the iteration finds the wrench cannot be balanced, but no certificate of it holds \
-                 in the original units",
-            ),
+            None => DistributeError::Unproven {
+                method: "socp".to_string(),
+            },
         }
     }
 
