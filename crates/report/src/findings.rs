@@ -770,6 +770,7 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
             sfc_study::trajectory::DRAWN_TOLERANCE
         );
         for t in &study.trajectories {
+            let both = compared(t);
             let _ = writeln!(
                 o,
                 "| {} | {} | {} | {} | {} | {} |",
@@ -777,8 +778,8 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
                 trajectory_cell(t),
                 t.tolerance
                     .map_or("none met".to_string(), |v| v.to_string()),
-                points(t),
-                pct(largest_excess(t)),
+                both.len(),
+                pct(largest_excess(&both)),
                 t.failures
             );
         }
@@ -803,35 +804,28 @@ pub(crate) fn trajectory_cell(t: &sfc_study::trajectory::Trajectory) -> String {
     }
 }
 
-/// The instants of a trajectory with an answer of both methods.
-fn instants(t: &sfc_study::trajectory::Trajectory) -> Vec<(f64, f64, f64)> {
-    let first = |m: &str| -> Vec<(f64, f64)> {
-        t.rows
-            .iter()
-            .filter(|r| r.method == m && r.finger == 1)
-            .map(|r| (r.t, r.s))
-            .collect()
-    };
-    let exact = first("socp");
-    first("polar")
-        .into_iter()
-        .filter_map(|(time, s)| {
-            let e = exact.iter().find(|(u, _)| *u == time)?.1;
-            Some((time, s, e))
-        })
+/// The points of a trajectory with an answer of both methods: `(s_polar, s_exact)`, in the
+/// trajectory's order (matched by instant in one pass over the rows).
+fn compared(t: &sfc_study::trajectory::Trajectory) -> Vec<(f64, f64)> {
+    let exact: std::collections::HashMap<u64, f64> = t
+        .rows
+        .iter()
+        .filter(|r| r.method == "socp" && r.finger == 1)
+        .map(|r| (r.t.to_bits(), r.s))
+        .collect();
+    t.rows
+        .iter()
+        .filter(|r| r.method == "polar" && r.finger == 1)
+        .filter_map(|r| Some((r.s, *exact.get(&r.t.to_bits())?)))
         .collect()
 }
 
-fn points(t: &sfc_study::trajectory::Trajectory) -> usize {
-    instants(t).len()
-}
-
-/// The largest relative excess of the polar method over the exact answer along a trajectory.
-fn largest_excess(t: &sfc_study::trajectory::Trajectory) -> Option<f64> {
-    instants(t)
-        .into_iter()
-        .filter(|(_, _, e)| *e > 0.0)
-        .map(|(_, s, e)| s / e - 1.0)
+/// The largest relative excess of the polar method over the exact answer among `compared`.
+fn largest_excess(compared: &[(f64, f64)]) -> Option<f64> {
+    compared
+        .iter()
+        .filter(|(_, e)| *e > 0.0)
+        .map(|(s, e)| s / e - 1.0)
         .reduce(f64::max)
 }
 
