@@ -306,8 +306,13 @@ fn dispatch(
             };
             let spec = flags.spec();
             spec.check()?;
-            let s = input::load(&file, stdin)?;
-            solve::solve_scenario(&s, &spec, output, None, out)?;
+            match output {
+                Output::Summary => solve::solve_streamed(&file, stdin, &spec, out)?,
+                _ => {
+                    let s = input::load(&file, stdin)?;
+                    solve::solve_scenario(&s, &spec, output, None, out)?;
+                }
+            }
             return Ok(0);
         }
         Command::Batch(BatchCommand::Solve {

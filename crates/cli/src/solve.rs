@@ -506,6 +506,11 @@ fn point_csv(
     out.write_all(b"\n").map_err(written)
 }
 
+/// Trajectories longer than this are formatted on a second thread while they are solved.
+const PARALLEL_POINTS: usize = 4096;
+/// Points handed to the formatting thread at a time.
+const POINTS_BLOCK: usize = 512;
+
 /// `sfc solve` on a loaded scenario, written to `out` as it solves: nothing per point is kept
 /// beyond the solver's time (for the summary's median). `line` adds `"line"` to the document or
 /// summary (`sfc batch solve`).
@@ -519,95 +524,220 @@ pub(crate) fn solve_scenario(
     let mut solver: Solver = Solver::new(&s.contacts, spec)?;
     let m = s.contacts.len();
     let time = |i: usize| s.times.as_ref().map(|t| t[i]);
-    // Points are formatted into this buffer and handed to `out` in blocks: formatting straight
-    // into a `dyn Write` costs a call per number.
-    let mut buf: Vec<u8> = Vec::with_capacity(2 * BLOCK);
-    let mut flush = |buf: &mut Vec<u8>, at_least: usize| -> Result<(), Failure> {
-        if buf.len() >= at_least {
-            out.write_all(buf).map_err(written)?;
-            buf.clear();
+    let mut head: Vec<u8> = Vec::new();
+    let point = |buf: &mut Vec<u8>, i: usize, p: &Point| -> Result<(), Failure> {
+        match output {
+            Output::Json => {
+                if i > 0 {
+                    buf.push(b',');
+                }
+                point_json(buf, p, None, time(i))
+            }
+            Output::Jsonl => {
+                point_json(buf, p, Some(i), time(i))?;
+                buf.push(b'\n');
+                Ok(())
+            }
+            Output::Csv => point_csv(buf, p, i, time(i), m),
+            Output::Summary => Ok(()),
         }
-        Ok(())
     };
     match output {
         Output::Json => {
             // The keys in the order of the document's first versions: j, k, (line,) method, points.
-            write!(buf, "{{\"j\":{},\"k\":{},", spec.j, spec.k).map_err(written)?;
+            write!(head, "{{\"j\":{},\"k\":{},", spec.j, spec.k).map_err(written)?;
             if let Some(l) = line {
-                write!(buf, "\"line\":{l},").map_err(written)?;
+                write!(head, "\"line\":{l},").map_err(written)?;
             }
-            buf.extend_from_slice(b"\"method\":");
-            json_to(&mut buf, &solver.name())?;
-            buf.extend_from_slice(b",\"points\":[");
-            for (i, w) in s.wrenches.iter().enumerate() {
-                if i > 0 {
-                    buf.push(b',');
-                }
-                point_json(&mut buf, &solver.point(i, w)?, None, time(i))?;
-                flush(&mut buf, BLOCK)?;
-            }
-            buf.extend_from_slice(b"]}\n");
-            flush(&mut buf, 0)
+            head.extend_from_slice(b"\"method\":");
+            json_to(&mut head, &solver.name())?;
+            head.extend_from_slice(b",\"points\":[");
         }
-        Output::Jsonl => {
-            for (i, w) in s.wrenches.iter().enumerate() {
-                point_json(&mut buf, &solver.point(i, w)?, Some(i), time(i))?;
-                buf.push(b'\n');
-                flush(&mut buf, BLOCK)?;
-            }
-            flush(&mut buf, 0)
-        }
-        Output::Csv => {
-            csv_header(&mut buf, m, spec.bracket)?;
-            for (i, w) in s.wrenches.iter().enumerate() {
-                point_csv(&mut buf, &solver.point(i, w)?, i, time(i), m)?;
-                flush(&mut buf, BLOCK)?;
-            }
-            flush(&mut buf, 0)
-        }
+        Output::Csv => csv_header(&mut head, m, spec.bracket)?,
+        Output::Jsonl => {}
         Output::Summary => {
-            let mut gap_max: Option<f64> = None;
-            let mut times_ns = Vec::with_capacity(s.wrenches.len());
-            let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
-            for (i, w) in s.wrenches.iter().enumerate() {
-                let p = solver.point(i, w)?;
-                times_ns.push(p.time_ns);
-                match &p.answer {
-                    Some(d) => {
-                        optimal += 1;
-                        s_sum += d.s;
-                    }
-                    None => infeasible += 1,
-                }
-                if let Some(g) = p.bracket.and_then(|b| b.gap) {
-                    gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
-                }
-            }
-            let time_total_ns = times_ns.iter().sum::<f64>();
-            let median = if times_ns.is_empty() {
-                0.0
-            } else {
-                let mid = times_ns.len() / 2;
-                *times_ns.select_nth_unstable_by(mid, f64::total_cmp).1
-            };
-            json_to(
-                &mut buf,
-                &SummaryRecord {
-                    gap_max: gap_max.filter(|g| g.is_finite()),
-                    infeasible,
-                    j: spec.j,
-                    k: spec.k,
-                    line,
-                    method: solver.name(),
-                    optimal,
-                    points: s.wrenches.len(),
-                    s_sum,
-                    time_median_ns: median,
-                    time_total_ns,
-                },
-            )?;
-            buf.push(b'\n');
-            flush(&mut buf, 0)
+            return summarize(
+                &mut solver,
+                &mut s.wrenches.iter().copied(),
+                spec,
+                line,
+                out,
+            );
         }
     }
+    out.write_all(&head).map_err(written)?;
+    write_points(&mut solver, &s.wrenches, &point, out)?;
+    if output == Output::Json {
+        out.write_all(b"]}\n").map_err(written)?;
+    }
+    Ok(())
+}
+
+/// Solves `wrenches` one after another and writes each point as `point` formats it, in order. A
+/// long trajectory's points are formatted on a second thread while the next ones are solved
+/// (formatting a point's numbers costs about what solving it does); the written bytes are the
+/// same. A failure of the method stops the solving; what was solved before it is written.
+fn write_points(
+    solver: &mut Solver,
+    wrenches: &[Wrench],
+    point: &(impl Fn(&mut Vec<u8>, usize, &Point) -> Result<(), Failure> + Sync),
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    if wrenches.len() <= PARALLEL_POINTS {
+        // Points are formatted into this buffer and handed to `out` in blocks: formatting
+        // straight into a `dyn Write` costs a call per number.
+        let mut buf: Vec<u8> = Vec::with_capacity(2 * BLOCK);
+        for (i, w) in wrenches.iter().enumerate() {
+            point(&mut buf, i, &solver.point(i, w)?)?;
+            if buf.len() >= BLOCK {
+                out.write_all(&buf).map_err(written)?;
+                buf.clear();
+            }
+        }
+        return out.write_all(&buf).map_err(written);
+    }
+    // Blocks of solved points go to the formatting thread, their bytes come back to be written
+    // here (`out` stays on this thread); at most `AHEAD` blocks are in flight.
+    const AHEAD: usize = 4;
+    std::thread::scope(|scope| {
+        let (points, to_format) = std::sync::mpsc::channel::<Vec<(usize, Point)>>();
+        let (formatted, to_write) = std::sync::mpsc::channel::<Result<Vec<u8>, Failure>>();
+        scope.spawn(move || {
+            for block in to_format {
+                let mut buf = Vec::with_capacity(2 * BLOCK);
+                let bytes = block
+                    .iter()
+                    .try_for_each(|(i, p)| point(&mut buf, *i, p))
+                    .map(|()| buf);
+                if formatted.send(bytes).is_err() {
+                    return;
+                }
+            }
+        });
+        let mut in_flight = 0usize;
+        let mut write = |bytes: Option<Result<Vec<u8>, Failure>>| -> Result<(), Failure> {
+            let bytes = bytes.ok_or_else(|| {
+                Failure::Internal("stdout: the formatting thread stopped".to_string())
+            })??;
+            out.write_all(&bytes).map_err(written)
+        };
+        let mut block = Vec::with_capacity(POINTS_BLOCK);
+        let mut failure = None;
+        for (i, w) in wrenches.iter().enumerate() {
+            match solver.point(i, w) {
+                Ok(p) => block.push((i, p)),
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            }
+            if block.len() == POINTS_BLOCK {
+                let full = std::mem::replace(&mut block, Vec::with_capacity(POINTS_BLOCK));
+                if points.send(full).is_err() {
+                    break;
+                }
+                in_flight += 1;
+                while let Ok(bytes) = to_write.try_recv() {
+                    in_flight -= 1;
+                    write(Some(bytes))?;
+                }
+                if in_flight > AHEAD {
+                    in_flight -= 1;
+                    write(to_write.recv().ok())?;
+                }
+            }
+        }
+        if !block.is_empty() && points.send(block).is_ok() {
+            in_flight += 1;
+        }
+        drop(points);
+        for _ in 0..in_flight {
+            write(to_write.recv().ok())?;
+        }
+        failure.map_or(Ok(()), Err)
+    })
+}
+
+/// `sfc solve --summary` on the wrenches as they come (read while they are solved: see
+/// [`solve_streamed`]): the counts, `s`'s sum and the solver's times, nothing per point kept but
+/// its time (for the median).
+fn summarize(
+    solver: &mut Solver,
+    wrenches: &mut dyn Iterator<Item = Wrench>,
+    spec: &SolveSpec,
+    line: Option<usize>,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    let mut gap_max: Option<f64> = None;
+    let mut times_ns = Vec::with_capacity(wrenches.size_hint().0);
+    let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
+    for (i, w) in wrenches.enumerate() {
+        let p = solver.point(i, &w)?;
+        times_ns.push(p.time_ns);
+        match &p.answer {
+            Some(d) => {
+                optimal += 1;
+                s_sum += d.s;
+            }
+            None => infeasible += 1,
+        }
+        if let Some(g) = p.bracket.and_then(|b| b.gap) {
+            gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
+        }
+    }
+    let time_total_ns = times_ns.iter().sum::<f64>();
+    let median = if times_ns.is_empty() {
+        0.0
+    } else {
+        let mid = times_ns.len() / 2;
+        *times_ns.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    let mut buf = Vec::new();
+    json_to(
+        &mut buf,
+        &SummaryRecord {
+            gap_max: gap_max.filter(|g| g.is_finite()),
+            infeasible,
+            j: spec.j,
+            k: spec.k,
+            line,
+            method: solver.name(),
+            optimal,
+            points: times_ns.len(),
+            s_sum,
+            time_median_ns: median,
+            time_total_ns,
+        },
+    )?;
+    buf.push(b'\n');
+    out.write_all(&buf).map_err(written)
+}
+
+/// `sfc solve --summary` on the scenario file `file` (standard input for `-`): the wrenches are
+/// read on a second thread while they are solved ([`Scenario::stream`]), which is safe because
+/// the summary is written only at the end, once the whole file has been accepted. The other
+/// formats write as they solve, so they read the whole file first: a bad wrench is then refused
+/// before anything is written.
+pub(crate) fn solve_streamed(
+    file: &str,
+    stdin: &mut dyn std::io::Read,
+    spec: &SolveSpec,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    let mut buf = Vec::new();
+    let mut summary =
+        |_: &str, contacts: &[Contact], wrenches: &mut dyn Iterator<Item = Wrench>| {
+            buf.clear();
+            let mut solver: Solver = Solver::new(contacts, spec)?;
+            summarize(&mut solver, wrenches, spec, None, &mut buf)
+        };
+    let answer = if file == "-" {
+        let text = crate::input::read(file, stdin)?;
+        Scenario::stream(std::io::Cursor::new(text.as_bytes()), &mut summary)
+    } else {
+        let f = std::fs::File::open(file).map_err(|e| input(format!("{file}: {e}")))?;
+        Scenario::stream(f, &mut summary)
+    };
+    answer.map_err(|e| input(format!("{file}: {e}")))??;
+    out.write_all(&buf).map_err(written)
 }

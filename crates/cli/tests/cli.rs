@@ -437,6 +437,75 @@ fn jsonl_and_csv_hold_what_the_document_holds() {
     }
 }
 
+/// A long trajectory (its points formatted on a second thread, its summary read while it is
+/// solved) is written as its first part alone is, point for point, and its summary is the sum of
+/// its points; a bad wrench far into it is refused by index, with nothing written.
+#[test]
+fn a_long_trajectory_is_written_and_summarized_as_its_parts() {
+    let long: Value = serde_json::from_str(&flask_file("5000")).expect("a scenario");
+    let mut short = long.clone();
+    for key in ["wrenches", "times"] {
+        short[key].as_array_mut().expect(key).truncate(3000);
+    }
+    let long_text = serde_json::to_string_pretty(&long).expect("JSON");
+    let long_path = write_temp("long.json", &long_text);
+    let long_path = long_path.to_str().expect("a path");
+    let short_path = write_temp("short.json", &short.to_string());
+    let short_path = short_path.to_str().expect("a path");
+    let base = ["solve", "--method", "polar", "--j", "8", "--k", "1"];
+    let run = |file: &str, more: &[&str]| {
+        let text = json_ok(sfc(&[&base[..], &[file], more].concat(), None));
+        String::from_utf8(text).expect("utf-8")
+    };
+    for format in ["jsonl", "csv"] {
+        let (long_out, short_out) = (
+            run(long_path, &["--format", format]),
+            run(short_path, &["--format", format]),
+        );
+        let extra = usize::from(format == "csv");
+        assert_eq!(long_out.lines().count(), 5000 + extra);
+        let prefix: Vec<&str> = long_out.lines().take(3000 + extra).collect();
+        assert_eq!(prefix, short_out.lines().collect::<Vec<_>>(), "{format}");
+    }
+    let lines: Vec<Value> = run(long_path, &["--format", "jsonl"])
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    let doc: Value = serde_json::from_str(&run(long_path, &[])).expect("JSON");
+    let points = doc["points"].as_array().expect("points");
+    assert_eq!(points.len(), 5000);
+    for (i, (line, point)) in lines.iter().zip(points).enumerate() {
+        let mut point = point.clone();
+        point["i"] = serde_json::json!(i);
+        assert_eq!(line, &point);
+    }
+    let s_sum: f64 = lines.iter().map(|l| l["s"].as_f64().expect("s")).sum();
+    for summary in [
+        json(&sfc(&[&base[..], &[long_path, "--summary"]].concat(), None)),
+        json(&sfc(
+            &[&base[..], &["-", "--summary"]].concat(),
+            Some(&long_text),
+        )),
+    ] {
+        assert_eq!(summary["points"], 5000);
+        assert_eq!(summary["optimal"], 5000);
+        assert_eq!(summary["s_sum"].as_f64(), Some(s_sum));
+    }
+    let mut bad = long.clone();
+    bad["wrenches"][4500][2] = serde_json::json!(1e300);
+    let bad_path = write_temp(
+        "bad-long.json",
+        &serde_json::to_string_pretty(&bad).expect("JSON"),
+    );
+    let bad_path = bad_path.to_str().expect("a path");
+    for more in [&["--summary"][..], &["--format", "jsonl"][..], &[][..]] {
+        refused(
+            &sfc(&[&base[..], &[bad_path], more].concat(), None),
+            "wrenches[4500][2]",
+        );
+    }
+}
+
 fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("sfc-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary folder");

@@ -66,7 +66,7 @@ enum ModelName {
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ContactFile {
+pub(crate) struct ContactFile {
     position: [f64; 3],
     normal: [f64; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -103,16 +103,28 @@ fn read(text: &str) -> Result<ScenarioFile, ScenarioError> {
     })
 }
 
-/// The fast reading: every member known and given once, `contacts` and `wrenches` present. The
-/// two number arrays are read at once (and a long `wrenches` in two halves besides).
-fn read_fast(text: &str) -> Option<ScenarioFile> {
-    let members = crate::numbers::members(text)?;
+/// A plain file's frame: the name and contacts read, the text of the number arrays found.
+struct Frame<'a> {
+    name: String,
+    contacts: Vec<ContactFile>,
+    wrenches: &'a str,
+    times: Option<&'a str>,
+}
+
+/// Whether a file's keys are all known and none is given twice (what the fast readings take).
+pub(crate) fn plain<'a>(keys: impl Iterator<Item = &'a str> + Clone) -> bool {
     let known = ["name", "contacts", "wrenches", "times"];
-    if members.iter().any(|(k, _)| !known.contains(k))
-        || known
+    keys.clone().all(|k| known.contains(&k))
+        && known
             .iter()
-            .any(|k| members.iter().filter(|(m, _)| m == k).count() > 1)
-    {
+            .all(|k| keys.clone().filter(|m| m == k).count() <= 1)
+}
+
+/// The frame of a file whose members are all known and given once, `contacts` and `wrenches`
+/// present; `None` for anything else (the reference reading takes it).
+fn frame(text: &str) -> Option<Frame<'_>> {
+    let members = crate::numbers::members(text)?;
+    if !plain(members.iter().map(|(k, _)| *k)) {
         return None;
     }
     let value = |key: &str| members.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
@@ -121,20 +133,37 @@ fn read_fast(text: &str) -> Option<ScenarioFile> {
         None => String::new(),
     };
     let contacts = serde_json::from_str::<Vec<ContactFile>>(value("contacts")?).ok()?;
-    let times = || match value("times") {
-        None | Some("null") => Some(None),
+    Some(Frame {
+        name,
+        contacts,
+        wrenches: value("wrenches")?,
+        times: value("times").filter(|t| *t != "null"),
+    })
+}
+
+/// The fast reading of a plain file ([`frame`]). The two number arrays are read at once (and a
+/// long `wrenches` in two halves besides).
+fn read_fast(text: &str) -> Option<ScenarioFile> {
+    let Frame {
+        name,
+        contacts,
+        wrenches,
+        times,
+    } = frame(text)?;
+    let read_times = || match times {
+        None => Some(None),
         Some(v) => crate::numbers::list(v).map(Some),
     };
-    let wrenches = || value("wrenches").and_then(crate::numbers::rows::<6>);
+    let read_wrenches = || crate::numbers::rows::<6>(wrenches);
     // A thread costs tens of microseconds: only for a long trajectory (a grasp database's lines
     // are read one after another, in parallel over lines).
-    let (wrenches, times) = if value("times").is_some_and(|t| t.len() > 1 << 16) {
+    let (wrenches, times) = if times.is_some_and(|t| t.len() > 1 << 16) {
         std::thread::scope(|s| {
-            let t = s.spawn(times);
-            (wrenches(), t.join().ok().flatten())
+            let t = s.spawn(read_times);
+            (read_wrenches(), t.join().ok().flatten())
         })
     } else {
-        (wrenches(), times())
+        (read_wrenches(), read_times())
     };
     Some(ScenarioFile {
         name,
@@ -217,59 +246,67 @@ pub fn check_wrench(index: usize, w: &[f64; 6]) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// The contacts of a file, validated; errors name `contacts[i].<field>`.
+pub(crate) fn contacts_of(file: &[ContactFile]) -> Result<Vec<Contact>, ScenarioError> {
+    if file.is_empty() {
+        return Err(ScenarioError::invalid(
+            "contacts",
+            "a grasp needs at least one contact",
+        ));
+    }
+    file.iter()
+        .enumerate()
+        .map(|(i, c)| {
+            in_range(|| format!("contacts[{i}].position"), &c.position)?;
+            in_range(|| format!("contacts[{i}].normal"), &c.normal)?;
+            if let Some(t) = &c.tangent {
+                in_range(|| format!("contacts[{i}].tangent"), t)?;
+            }
+            in_range(|| format!("contacts[{i}].mu"), c.mu.as_slice())?;
+            in_range(|| format!("contacts[{i}].mu_s"), c.mu_s.as_slice())?;
+            let model = model_of(i, c)?;
+            Contact::new(
+                Vec3::from(c.position),
+                Vec3::from(c.normal),
+                c.tangent.map(Vec3::from),
+                model,
+            )
+            .map_err(|e| {
+                ScenarioError::invalid(format!("contacts[{i}].{}", field_of(&e)), e.to_string())
+            })
+        })
+        .collect()
+}
+
+/// The times, each in range and one per wrench.
+pub(crate) fn check_times(times: &[f64], wrenches: usize) -> Result<(), ScenarioError> {
+    for (k, t) in times.iter().enumerate() {
+        in_range(|| format!("times[{k}]"), &[*t])?;
+    }
+    if times.len() != wrenches {
+        return Err(ScenarioError::invalid(
+            "times",
+            format!(
+                "{} times for {wrenches} wrenches; give one per wrench",
+                times.len(),
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// Parses and validates a scenario file. Unknown fields are errors; every error names the
     /// field, with the contact or wrench index.
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
         let file = read(text)?;
-        if file.contacts.is_empty() {
-            return Err(ScenarioError::invalid(
-                "contacts",
-                "a grasp needs at least one contact",
-            ));
-        }
-        let contacts = file
-            .contacts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                in_range(|| format!("contacts[{i}].position"), &c.position)?;
-                in_range(|| format!("contacts[{i}].normal"), &c.normal)?;
-                if let Some(t) = &c.tangent {
-                    in_range(|| format!("contacts[{i}].tangent"), t)?;
-                }
-                in_range(|| format!("contacts[{i}].mu"), c.mu.as_slice())?;
-                in_range(|| format!("contacts[{i}].mu_s"), c.mu_s.as_slice())?;
-                let model = model_of(i, c)?;
-                Contact::new(
-                    Vec3::from(c.position),
-                    Vec3::from(c.normal),
-                    c.tangent.map(Vec3::from),
-                    model,
-                )
-                .map_err(|e| {
-                    ScenarioError::invalid(format!("contacts[{i}].{}", field_of(&e)), e.to_string())
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let contacts = contacts_of(&file.contacts)?;
         for (k, w) in file.wrenches.iter().enumerate() {
             check_wrench(k, w)?;
         }
         let wrenches = file.wrenches.iter().map(|w| Wrench::from(*w)).collect();
         if let Some(times) = &file.times {
-            for (k, t) in times.iter().enumerate() {
-                in_range(|| format!("times[{k}]"), &[*t])?;
-            }
-            if times.len() != file.wrenches.len() {
-                return Err(ScenarioError::invalid(
-                    "times",
-                    format!(
-                        "{} times for {} wrenches; give one per wrench",
-                        times.len(),
-                        file.wrenches.len()
-                    ),
-                ));
-            }
+            check_times(times, file.wrenches.len())?;
         }
         Ok(Scenario {
             name: file.name,

@@ -27,6 +27,8 @@ pub mod generate;
 pub mod hard;
 mod numbers;
 pub mod scaling;
+mod stream;
 pub mod suite;
 
 pub use file::{MAX_MAGNITUDE, Scenario, ScenarioError, check_wrench};
+pub use stream::StreamError;

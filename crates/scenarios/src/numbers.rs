@@ -12,7 +12,7 @@
 //! correctly: the workspace enables serde_json's `float_roundtrip`).
 
 /// JSON whitespace.
-fn skip_ws(b: &[u8], mut i: usize) -> usize {
+pub(crate) fn skip_ws(b: &[u8], mut i: usize) -> usize {
     while i < b.len() && matches!(b[i], b' ' | b'\n' | b'\r' | b'\t') {
         i += 1;
     }
@@ -71,23 +71,25 @@ fn number(text: &str, i: usize) -> Option<(f64, usize)> {
 }
 
 /// Items separated by commas spanning `text[from..to]` exactly (whitespace around them allowed),
-/// each read by `item` from its first byte.
-fn items<T>(
+/// each read by `item` from its first byte and handed to `push`, which may stop the reading by
+/// returning `false` (then `None`, as for text that is not such items).
+fn each_item<T>(
     text: &str,
     from: usize,
     to: usize,
     item: &impl Fn(usize) -> Option<(T, usize)>,
-) -> Option<Vec<T>> {
+    mut push: impl FnMut(T) -> bool,
+) -> Option<()> {
     let b = text.as_bytes();
-    // About 20 bytes per number as written (a short guess only costs a reallocation).
-    let mut out = Vec::with_capacity((to - from) / (20 * size_of::<T>() / 8).max(1));
     let mut i = from;
     loop {
         let (v, j) = item(skip_ws(b, i))?;
-        out.push(v);
+        if !push(v) {
+            return None;
+        }
         let j = skip_ws(b, j);
         if j == to {
-            return Some(out);
+            return Some(());
         }
         if j > to || b[j] != b',' {
             return None;
@@ -96,12 +98,25 @@ fn items<T>(
     }
 }
 
-/// Arrays longer than this are read on two threads.
-const PARALLEL_BYTES: usize = 1 << 20;
+/// [`each_item`] collected.
+fn items<T>(
+    text: &str,
+    from: usize,
+    to: usize,
+    item: &impl Fn(usize) -> Option<(T, usize)>,
+) -> Option<Vec<T>> {
+    // About 20 bytes per number as written (a short guess only costs a reallocation).
+    let mut out = Vec::with_capacity((to - from) / (20 * size_of::<T>() / 8).max(1));
+    each_item(text, from, to, item, |v| {
+        out.push(v);
+        true
+    })?;
+    Some(out)
+}
 
-/// The JSON array `text` (nothing but whitespace around it), its items read by `item`; a long one
-/// is cut at an item that starts with `[` after the middle and read in two halves at once.
-fn array<T: Send>(text: &str, item: impl Fn(usize) -> Option<(T, usize)> + Sync) -> Option<Vec<T>> {
+/// The positions after `[` and of `]` of the JSON array `text` (nothing but whitespace around
+/// it), and whether it is empty.
+fn bounds(text: &str) -> Option<(usize, usize, bool)> {
     let b = text.as_bytes();
     let open = expect(b, 0, b'[')?;
     let mut close = b.len();
@@ -112,21 +127,36 @@ fn array<T: Send>(text: &str, item: impl Fn(usize) -> Option<(T, usize)> + Sync)
         return None;
     }
     let close = close - 1;
-    if skip_ws(b, open) == close {
+    Some((open, close, skip_ws(b, open) == close))
+}
+
+/// Arrays longer than this are read on two threads.
+const PARALLEL_BYTES: usize = 1 << 20;
+
+/// Where a long array `text[open..close]` (longer than [`PARALLEL_BYTES`]) is cut in two: the
+/// comma before an item that starts with `[` after the middle, and that item's start.
+fn cut(text: &str, open: usize, close: usize) -> Option<(usize, usize)> {
+    if text.len() <= PARALLEL_BYTES {
+        return None;
+    }
+    let b = text.as_bytes();
+    let start = open + (close - open) / 2;
+    let at = start + b.get(start..close)?.iter().position(|&c| c == b'[')?;
+    let mut comma = at;
+    while comma > open && matches!(b[comma - 1], b' ' | b'\n' | b'\r' | b'\t') {
+        comma -= 1;
+    }
+    (comma > open && b[comma - 1] == b',').then_some((comma - 1, at))
+}
+
+/// The JSON array `text` (nothing but whitespace around it), its items read by `item`; a long one
+/// is cut ([`cut`]) and read in two halves at once.
+fn array<T: Send>(text: &str, item: impl Fn(usize) -> Option<(T, usize)> + Sync) -> Option<Vec<T>> {
+    let (open, close, empty) = bounds(text)?;
+    if empty {
         return Some(Vec::new());
     }
-    let cut = (text.len() > PARALLEL_BYTES)
-        .then(|| {
-            let start = open + (close - open) / 2;
-            let at = start + b.get(start..close)?.iter().position(|&c| c == b'[')?;
-            let mut comma = at;
-            while comma > open && matches!(b[comma - 1], b' ' | b'\n' | b'\r' | b'\t') {
-                comma -= 1;
-            }
-            (comma > open && b[comma - 1] == b',').then_some((comma - 1, at))
-        })
-        .flatten();
-    match cut {
+    match cut(text, open, close) {
         None => items(text, open, close, &item),
         Some((comma, at)) => {
             let (first, second) = std::thread::scope(|s| {
@@ -141,22 +171,25 @@ fn array<T: Send>(text: &str, item: impl Fn(usize) -> Option<(T, usize)> + Sync)
     }
 }
 
+/// A row `[n, ...N numbers]` starting at `i`, and where it ends.
+pub(crate) fn row<const N: usize>(text: &str, i: usize) -> Option<([f64; N], usize)> {
+    let b = text.as_bytes();
+    if b.get(i) != Some(&b'[') {
+        return None;
+    }
+    let mut row = [0.0; N];
+    let mut at = i + 1;
+    for (c, x) in row.iter_mut().enumerate() {
+        let (v, end) = number(text, skip_ws(b, at))?;
+        *x = v;
+        at = expect(b, end, if c + 1 == N { b']' } else { b',' })?;
+    }
+    Some((row, at))
+}
+
 /// `[[n, ...N numbers], ...]`: rows of exactly `N` finite numbers.
 pub(crate) fn rows<const N: usize>(text: &str) -> Option<Vec<[f64; N]>> {
-    let b = text.as_bytes();
-    array(text, |i| {
-        if b.get(i) != Some(&b'[') {
-            return None;
-        }
-        let mut row = [0.0; N];
-        let mut at = i + 1;
-        for (c, x) in row.iter_mut().enumerate() {
-            let (v, end) = number(text, skip_ws(b, at))?;
-            *x = v;
-            at = expect(b, end, if c + 1 == N { b']' } else { b',' })?;
-        }
-        Some((row, at))
-    })
+    array(text, |i| row::<N>(text, i))
 }
 
 /// `[n, ...]`: finite numbers.
@@ -229,12 +262,27 @@ fn value_end(text: &str, i: usize) -> Option<usize> {
 
 /// The members of the top-level object `text`, as (key, raw value text), in order; `None` for
 /// anything but an object whose keys are plain (no escapes).
-pub(crate) fn members(text: &str) -> Option<Vec<(&str, &str)>> {
+pub(crate) fn members(text: &str) -> Option<Members<'_>> {
+    match members_until(text, None)? {
+        (out, None) => Some(out),
+        (_, Some(_)) => None,
+    }
+}
+
+/// An object's members as (key, raw value text), in order.
+pub(crate) type Members<'a> = Vec<(&'a str, &'a str)>;
+
+/// [`members`], stopping at the key `stop` if it comes: then the members before it and where its
+/// value starts. `None` also for text that ends before the object does (a file's first block).
+pub(crate) fn members_until<'a>(
+    text: &'a str,
+    stop: Option<&str>,
+) -> Option<(Members<'a>, Option<usize>)> {
     let b = text.as_bytes();
     let mut i = expect(b, 0, b'{')?;
     let mut out = Vec::new();
     if let Some(j) = expect(b, i, b'}') {
-        return (skip_ws(b, j) == b.len()).then_some(out);
+        return (skip_ws(b, j) == b.len()).then_some((out, None));
     }
     loop {
         let k = expect(b, i, b'"')?;
@@ -244,12 +292,15 @@ pub(crate) fn members(text: &str) -> Option<Vec<(&str, &str)>> {
         }
         let key = text.get(k..k + len)?;
         let v = skip_ws(b, expect(b, k + len + 1, b':')?);
+        if stop == Some(key) {
+            return Some((out, Some(v)));
+        }
         let end = value_end(text, v)?;
         out.push((key, text.get(v..end)?));
         let j = skip_ws(b, end);
         match b.get(j) {
             Some(b',') => i = j + 1,
-            Some(b'}') => return (skip_ws(b, j + 1) == b.len()).then_some(out),
+            Some(b'}') => return (skip_ws(b, j + 1) == b.len()).then_some((out, None)),
             _ => return None,
         }
     }
