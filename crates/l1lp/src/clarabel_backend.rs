@@ -153,7 +153,14 @@ impl Clarabel {
             }
             other => return Err(failed(format!("{other:?}"))),
         }
-        let lambda: Vec<f64> = sol.x.iter().map(|l| l.max(0.0) * rhs.norm).collect();
+        // An interior point stops near the optimal vertex, not at it (by its gap tolerance, and
+        // much further where the forces dwarf the wrench): crossed over to the vertex where the
+        // basis it points at is proven optimal.
+        let x = self
+            .reduced
+            .crossover(&rhs.values, &sol.x)
+            .unwrap_or_else(|| sol.x.clone());
+        let lambda: Vec<f64> = x.iter().map(|l| l.max(0.0) * rhs.norm).collect();
         if !self
             .reduced
             .believable(lambda.iter().sum::<f64>() / rhs.norm)

@@ -7,6 +7,11 @@ use sfc_core::{DistributeError, Distribution, Grasp, ReducedRhs, RowSpace, Wrenc
 pub const REFINE_TOL: f64 = 1e-12;
 /// ... and refused if they cannot be brought within this.
 pub const ACCEPT_TOL: f64 = 1e-7;
+/// A basis is optimal when no column's reduced cost `1 - a_j^T y` is below `-DUAL_TOL`: then
+/// `y / (1 + DUAL_TOL)` is dual feasible, so `s` is within this (relative) of the least. Not
+/// tighter: on a grasp whose forces reach 1e7 times the wrench the basis has a condition number
+/// near 1e8, and `y` is computed to about that many parts in 1e16.
+pub const DUAL_TOL: f64 = 1e-7;
 
 /// The equality constraints `W lambda = -w_ext` of one grasp in the reduced rows of
 /// [`RowSpace`] (moment rows scaled by the characteristic length, rotated onto the row space
@@ -134,11 +139,98 @@ impl Reduced {
         norm(&r)
     }
 
+    /// An interior point's answer `x` (for the unit `rhs`) crossed over to the optimal vertex, as
+    /// interior-point LP solvers do. The columns an interior point leaves far from zero hold the
+    /// optimal face: ranked by the share of `rhs` each carries (`x_j |a_j|`), they are cut at the
+    /// largest drop between neighbours, and a feasible vertex is read off them
+    /// ([`Reduced::on_face`]); from it, primal simplex steps (the column of least reduced cost in,
+    /// the ratio test's column out) reach a basis whose every reduced cost `1 - a_j^T y`
+    /// (`B^T y = 1`) is above `-DUAL_TOL`. Returned only then, with the rows solved to
+    /// [`ACCEPT_TOL`]: `s` is within `DUAL_TOL` (relative) of the least. `None` otherwise (no
+    /// feasible start, a singular basis, the step limit): the interior point's answer stands.
+    pub fn crossover(&self, rhs: &[f64], x: &[f64]) -> Option<Vec<f64>> {
+        let (r, n) = (self.rows.len(), x.len());
+        if r == 0 || n < r {
+            return None;
+        }
+        let weight: Vec<f64> = (0..n)
+            .map(|j| x[j].max(0.0) * self.column_norm(j))
+            .collect();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_unstable_by(|&a, &b| weight[b].total_cmp(&weight[a]));
+        let drop = |k: usize| weight[order[k - 1]] / weight[order[k]].max(f64::MIN_POSITIVE);
+        let cut = (1..n).max_by(|&a, &b| drop(a).total_cmp(&drop(b)))?;
+        let (start, residual) = self.on_face(rhs, &order[..cut]);
+        if residual > ACCEPT_TOL {
+            return None;
+        }
+        // The start's support, completed to a basis by the heaviest columns that keep it
+        // nonsingular (at zero: a degenerate vertex).
+        let column =
+            |j: usize| nalgebra::DVector::from_iterator(r, self.rows.iter().map(|row| row[j]));
+        let independent = |cols: &[usize]| {
+            let m = nalgebra::DMatrix::from_fn(r, cols.len(), |i, c| {
+                self.rows[i][cols[c]] / self.column_norm(cols[c]).max(f64::MIN_POSITIVE)
+            });
+            m.rank(1e-10) == cols.len()
+        };
+        let mut basis: Vec<usize> = (0..n).filter(|&j| start[j] > 0.0).collect();
+        if basis.len() > r || !independent(&basis) {
+            return None;
+        }
+        for &j in &order {
+            if basis.len() == r {
+                break;
+            }
+            if !basis.contains(&j) {
+                basis.push(j);
+                if !independent(&basis) {
+                    basis.pop();
+                }
+            }
+        }
+        if basis.len() < r {
+            return None;
+        }
+        let b_rhs = nalgebra::DVector::from_column_slice(rhs);
+        for _ in 0..2 * n + 10 {
+            let b = nalgebra::DMatrix::from_fn(r, r, |i, c| self.rows[i][basis[c]]);
+            let lu = b.clone().lu();
+            let lambda_b = lu.solve(&b_rhs)?;
+            let y = b
+                .transpose()
+                .lu()
+                .solve(&nalgebra::DVector::from_element(r, 1.0))?;
+            let reduced_cost = |j: usize| 1.0 - column(j).dot(&y);
+            let entering = (0..n)
+                .filter(|j| !basis.contains(j))
+                .map(|j| (j, reduced_cost(j)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            match entering {
+                Some((q, rc)) if rc < -DUAL_TOL => {
+                    let d = lu.solve(&column(q))?;
+                    let scale = d.amax();
+                    let leaving = (0..r).filter(|&i| d[i] > 1e-12 * scale).min_by(|&a, &b| {
+                        (lambda_b[a].max(0.0) / d[a]).total_cmp(&(lambda_b[b].max(0.0) / d[b]))
+                    })?;
+                    basis[leaving] = q;
+                }
+                _ => {
+                    let mut lambda = vec![0.0; n];
+                    for (&j, &v) in basis.iter().zip(lambda_b.iter()) {
+                        lambda[j] = v.max(0.0);
+                    }
+                    return (self.refine(rhs, &mut lambda) <= ACCEPT_TOL).then_some(lambda);
+                }
+            }
+        }
+        None
+    }
+
     /// `lambda` read off a face: nonnegative least squares on the columns `face` (those whose
     /// reduced cost a backend reports as zero), every other column zero. On the optimal face any
     /// nonnegative solution is optimal (`sfc_core::nnls`). Returns `lambda` and the residual
     /// (relative to the unit `rhs`).
-    #[cfg_attr(not(feature = "highs"), allow(dead_code))]
     pub fn on_face(&self, rhs: &[f64], face: &[usize]) -> (Vec<f64>, f64) {
         let cols: Vec<Vec<f64>> = face
             .iter()
@@ -155,7 +247,6 @@ impl Reduced {
     }
 
     /// `|a_j|`, the norm of column `j` in the reduced rows.
-    #[cfg_attr(not(feature = "highs"), allow(dead_code))]
     pub fn column_norm(&self, j: usize) -> f64 {
         self.rows
             .iter()

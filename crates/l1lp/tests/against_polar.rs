@@ -146,3 +146,33 @@ fn the_raw_comparator_agrees_with_polar() {
     }
     assert!(agreed > 500 && unknown * 100 < agreed, "{agreed} {unknown}");
 }
+
+/// The spin-only grasps of `sfc_scenarios::hard` (seeds 621722 and 501782: forces up to 3e7
+/// times the wrench): every backend within 1e-6 of the raw comparator, clarabel's through its
+/// crossover to the vertex.
+#[cfg(feature = "highs")]
+#[test]
+fn every_backend_equals_the_raw_comparator_on_spin_only_grasps() {
+    for (seed, i) in [(621_722_u64, 0_usize), (501_782, 0), (501_782, 1)] {
+        let case = sfc_scenarios::hard::case(seed).expect("valid");
+        let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid grasp");
+        let w = &case.wrenches[i];
+        let raw = sfc_l1lp::HighsRaw::new(g.clone())
+            .distribute(w)
+            .expect("HiGHS balances it")
+            .s;
+        for name in BACKENDS {
+            let mut b = backend(name, g.clone())
+                .expect("compiled in")
+                .expect("builds");
+            let s = b
+                .distribute(w)
+                .unwrap_or_else(|e| panic!("{seed} #{i} {name}: {e}"))
+                .s;
+            assert!(
+                (s - raw).abs() <= 1e-6 * raw,
+                "{seed} #{i} {name}: {s} against {raw}"
+            );
+        }
+    }
+}

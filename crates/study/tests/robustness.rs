@@ -307,17 +307,18 @@ fn soak_seeds_agree_with_highs() {
 /// mm at a grasp 7e3..9e3 mm across, so that the wrenches' moments are carried by spin alone
 /// and the forces reach 3e7 times the wrench's size (`|(f, m / L)|`). Below the amplification
 /// limit (1e8 times that size), these are answers: every method gives them, the linearized
-/// methods within 1e-6 of each other and of HiGHS on the raw problem (clarabel's LP within
-/// 2e-4; HiGHS with its columns normalized, tolerances 1e-10: `s = 295 305 N`, `3.15e6 N`, `1.17e8 N` to the digits it was read to), and
-/// the exact cones' `s` below theirs (the linearization is inscribed).
+/// methods within 1e-6 of HiGHS on the raw problem (its columns normalized, tolerances 1e-10,
+/// none of the project's reductions: `sfc_l1lp::HighsRaw`, whose values are written here to all
+/// their digits; clarabel's LP through its crossover to the vertex), and the exact cones' `s`
+/// below theirs (the linearization is inscribed).
 #[test]
 fn spin_only_grasps_are_answered_by_every_method() {
     let raw = [
-        (621_722_u64, 0_usize, 295_305.0, 2e-6_f64),
-        (501_782, 0, 3.15e6, 2e-3),
-        (501_782, 1, 1.17e8, 5e-3),
+        (621_722_u64, 0_usize, 295_304.721_201_750_16),
+        (501_782, 0, 3_154_542.198_466_493_7),
+        (501_782, 1, 117_376_332.951_536_5),
     ];
-    for (seed, i, highs_raw, digits) in raw {
+    for (seed, i, highs_raw) in raw {
         let case = hard::case(seed).expect("valid");
         let w = &case.wrenches[i];
         let mut lin = Vec::new();
@@ -329,15 +330,8 @@ fn spin_only_grasps_are_answered_by_every_method() {
             verify(&case.contacts, w, &got, Tolerance::uniform(1e-6))
                 .unwrap_or_else(|e| panic!("seed {seed} wrench {i}: {} {e}", m.name()));
             if m.linearized() {
-                // clarabel's interior point stops up to 1.4e-4 above the vertex here (its gap
-                // tolerance, against forces 3e7 times the wrench): answers, not the least `s`.
-                let digits = if m.name() == "l1lp-clarabel" {
-                    digits.max(2e-4)
-                } else {
-                    digits
-                };
                 assert!(
-                    close(got.s, highs_raw, digits),
+                    close(got.s, highs_raw, 1e-6),
                     "seed {seed} wrench {i}: {} {:e}, HiGHS raw {highs_raw:e}",
                     m.name(),
                     got.s
@@ -352,10 +346,6 @@ fn spin_only_grasps_are_answered_by_every_method() {
                 );
             }
         }
-        let (_, first) = lin[0];
-        for (name, s) in &lin {
-            let tol = if name == "l1lp-clarabel" { 2e-4 } else { 1e-6 };
-            assert!(close(*s, first, tol), "seed {seed} wrench {i}: {lin:?}");
-        }
+        assert!(lin.len() >= 3, "{lin:?}");
     }
 }
