@@ -24,6 +24,7 @@
 //! # Ok::<(), sfc_core::CoreError>(())
 //! ```
 
+mod balance;
 mod certificate;
 mod contact;
 mod distribution;
@@ -34,6 +35,7 @@ mod nnls;
 mod rowspace;
 mod verify;
 
+pub use balance::balance;
 pub use certificate::{
     CertificateError, certifies_infeasible, certifies_infeasible_linearized, exact_certificate,
     linearized_certificate, support_dual, wrench_size,
@@ -49,4 +51,4 @@ pub use linearization::{
 };
 pub use nnls::{CONE_TOL, Nnls, nnls};
 pub use rowspace::{MAX_AMPLIFICATION, ReducedRhs, RowSpace};
-pub use verify::{Report, Tolerance, VerifyError, verify};
+pub use verify::{EQUILIBRIUM_ROUNDOFF, Report, Tolerance, VerifyError, verify};

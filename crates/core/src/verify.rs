@@ -3,11 +3,19 @@
 use crate::{Contact, Distribution, Wrench};
 use thiserror::Error;
 
+/// The round-off [`verify`] allows in the sum of the contact wrenches, relative to their size:
+/// forces that cancel to a wrench far smaller than themselves carry about 1e-16 of their size
+/// per term, and a refined solve reaches about 1e-13 of it; this allows ten times that. At the
+/// amplification limit (forces 1e8 times the wrench) it is 1e-4 of the wrench.
+pub const EQUILIBRIUM_ROUNDOFF: f64 = 1e-12;
+
 /// Relative tolerances of [`verify`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerance {
-    /// Equilibrium residual, relative to the magnitudes that enter the sum; moments are divided by
-    /// the grasp's [`crate::characteristic_length`] so that the check weighs them like forces and
+    /// Equilibrium residual, relative to the wrench's size, with [`EQUILIBRIUM_ROUNDOFF`] of the
+    /// contact wrenches' size allowed besides: the residual must be at most `equilibrium` times
+    /// `|w_ext|` plus `EQUILIBRIUM_ROUNDOFF` times `sum_i |G_i f_i|`. Moments are divided by the
+    /// grasp's [`crate::characteristic_length`] so that the check weighs them like forces and
     /// does not depend on the unit of length.
     pub equilibrium: f64,
     /// Cone margin, relative to the contact force's size in normal-force units, floored by `s`.
@@ -37,7 +45,9 @@ impl Default for Tolerance {
 /// What [`verify`] measured on an answer that passed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Report {
-    /// The equilibrium residual, relative.
+    /// The equilibrium residual, relative to the wrench's size plus the round-off allowance
+    /// (`EQUILIBRIUM_ROUNDOFF / tol.equilibrium` times the contact wrenches' size): at most
+    /// `tol.equilibrium` for an answer that passes.
     pub equilibrium: f64,
     /// The least cone margin over the contacts, relative (negative: slightly outside, within tolerance).
     pub cone_margin: f64,
@@ -107,32 +117,28 @@ pub fn verify(
     if !d.s.is_finite() || d.forces.iter().flatten().any(|x| !x.is_finite()) {
         return Err(VerifyError::NonFinite);
     }
+    let length = crate::characteristic_length(contacts);
+    let norm3 = |a: f64, b: f64, c: f64| (a * a + b * b + c * c).sqrt();
+    // A wrench's size: its force and its moment over the characteristic length.
+    let size = |w: &[f64; 6]| norm3(w[0], w[1], w[2]) + norm3(w[3], w[4], w[5]) / length;
     let mut total = [0.0; 6];
-    let (mut scale_f, mut scale_m) = (0.0_f64, 0.0_f64);
+    let mut forces_size = 0.0_f64;
     for (c, f) in contacts.iter().zip(&d.forces) {
         let w = c.wrench(f);
         for (t, x) in total.iter_mut().zip(&w) {
             *t += x;
         }
-        scale_f += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        scale_m += (w[3] * w[3] + w[4] * w[4] + w[5] * w[5]).sqrt();
+        forces_size += size(&w);
     }
-    let norm3 = |a: f64, b: f64, c: f64| (a * a + b * b + c * c).sqrt();
-    scale_f += norm3(w_ext[0], w_ext[1], w_ext[2]);
-    scale_m += norm3(w_ext[3], w_ext[4], w_ext[5]);
-    let res_f = norm3(
-        total[0] + w_ext[0],
-        total[1] + w_ext[1],
-        total[2] + w_ext[2],
-    );
-    let res_m = norm3(
-        total[3] + w_ext[3],
-        total[4] + w_ext[4],
-        total[5] + w_ext[5],
-    );
+    let r: [f64; 6] = std::array::from_fn(|i| total[i] + w_ext[i]);
+    let res = norm3(r[0], r[1], r[2]).hypot(norm3(r[3], r[4], r[5]) / length);
+    let allowance = if tol.equilibrium > 0.0 {
+        EQUILIBRIUM_ROUNDOFF / tol.equilibrium
+    } else {
+        1.0
+    };
     let rel = |r: f64, s: f64| if r == 0.0 { 0.0 } else { r / s };
-    let length = crate::characteristic_length(contacts);
-    let residual = rel(res_f.hypot(res_m / length), scale_f + scale_m / length);
+    let residual = rel(res, size(&(*w_ext).into()) + allowance * forces_size);
     if residual > tol.equilibrium {
         return Err(VerifyError::Equilibrium {
             residual,
@@ -164,4 +170,61 @@ pub fn verify(
         cone_margin: least,
         sum: sum_err,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Model, Vec3};
+
+    /// Two opposed frictionless fingers along x.
+    fn opposed() -> Vec<Contact> {
+        [1.0_f64, -1.0]
+            .iter()
+            .map(|&x| {
+                Contact::new(
+                    Vec3::new(10.0 * x, 0.0, 0.0),
+                    Vec3::new(-x, 0.0, 0.0),
+                    None,
+                    Model::Frictionless,
+                )
+                .expect("valid")
+            })
+            .collect()
+    }
+
+    fn answer(f0: f64, f1: f64) -> Distribution {
+        Distribution {
+            s: f0 + f1,
+            forces: vec![[f0, 0.0, 0.0, 0.0], [f1, 0.0, 0.0, 0.0]],
+            counters: Default::default(),
+        }
+    }
+
+    /// The residual is weighed against the wrench, the forces only for their round-off: a squeeze
+    /// of 1e6 times the wrench that misses it by 1% is refused (the sum of the terms would have let
+    /// it pass), one that misses it by round-off of the squeeze passes.
+    #[test]
+    fn equilibrium_is_weighed_against_the_wrench() {
+        let c = opposed();
+        // The wrench pushes along +x by 1 N: the finger at +10 (pushing along -x) takes 1 N more.
+        let w = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let tol = Tolerance::uniform(1e-6);
+        let exact = answer(1e6 + 1.0, 1e6);
+        assert!(verify(&c, &w, &exact, tol).is_ok());
+        let off_by_a_percent = answer(1e6 + 1.01, 1e6);
+        match verify(&c, &w, &off_by_a_percent, tol) {
+            Err(VerifyError::Equilibrium { residual, .. }) => {
+                assert!(residual > 1e-3, "{residual}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // Round-off of the squeeze: 1e-13 of the terms, 2e-7 of the wrench.
+        let rounded = answer(1e6 + 1.0 + 2e-7, 1e6);
+        assert!(verify(&c, &w, &rounded, tol).is_ok());
+        // Nothing to balance: only the round-off allowance.
+        let zero = Wrench::zeros();
+        assert!(verify(&c, &zero, &answer(5.0, 5.0), tol).is_ok());
+        assert!(verify(&c, &zero, &answer(5.0 + 1e-9, 5.0), tol).is_err());
+    }
 }

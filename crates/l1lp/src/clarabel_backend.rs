@@ -1,6 +1,6 @@
 //! The 1-norm LP on clarabel's interior-point method.
 
-use crate::reduce::{Proof, Reduced};
+use crate::reduce::{ACCEPT_TOL, Proof, Reduced};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
@@ -156,10 +156,22 @@ impl Clarabel {
         // An interior point stops near the optimal vertex, not at it (by its gap tolerance, and
         // much further where the forces dwarf the wrench): crossed over to the vertex where the
         // basis it points at is proven optimal.
-        let x = self
-            .reduced
-            .crossover(&rhs.values, &sol.x)
-            .unwrap_or_else(|| sol.x.clone());
+        // Where the crossover finds no proven basis, the interior point's answer stands, its
+        // rows solved to round-off on its own support (it stops with a residual small against
+        // its iterate, which is large where the forces dwarf the wrench).
+        let x = match self.reduced.crossover(&rhs.values, &sol.x) {
+            Some(x) => x,
+            None => {
+                let mut x = sol.x.clone();
+                let r = self.reduced.refine(&rhs.values, &mut x);
+                if r > ACCEPT_TOL {
+                    return Err(failed(format!(
+                        "the equilibrium rows hold to {r:e} of the wrench only"
+                    )));
+                }
+                x
+            }
+        };
         let lambda: Vec<f64> = x.iter().map(|l| l.max(0.0) * rhs.norm).collect();
         if !self
             .reduced

@@ -12,6 +12,8 @@ pub const ACCEPT_TOL: f64 = 1e-7;
 /// tighter: on a grasp whose forces reach 1e7 times the wrench the basis has a condition number
 /// near 1e8, and `y` is computed to about that many parts in 1e16.
 pub const DUAL_TOL: f64 = 1e-7;
+/// Cuts of an interior point's columns tried as the optimal face by [`Reduced::crossover`].
+const FACE_TRIES: usize = 4;
 
 /// The equality constraints `W lambda = -w_ext` of one grasp in the reduced rows of
 /// [`RowSpace`] (moment rows scaled by the characteristic length, rotated onto the row space
@@ -142,7 +144,8 @@ impl Reduced {
     /// An interior point's answer `x` (for the unit `rhs`) crossed over to the optimal vertex, as
     /// interior-point LP solvers do. The columns an interior point leaves far from zero hold the
     /// optimal face: ranked by the share of `rhs` each carries (`x_j |a_j|`), they are cut at the
-    /// largest drop between neighbours, and a feasible vertex is read off them
+    /// largest drop between neighbours (of the [`FACE_TRIES`] largest, the first whose columns
+    /// hold `rhs`), and a feasible vertex is read off them
     /// ([`Reduced::on_face`]); from it, primal simplex steps (the column of least reduced cost in,
     /// the ratio test's column out) reach a basis whose every reduced cost `1 - a_j^T y`
     /// (`B^T y = 1`) is above `-DUAL_TOL`. Returned only then, with the rows solved to
@@ -159,11 +162,13 @@ impl Reduced {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_unstable_by(|&a, &b| weight[b].total_cmp(&weight[a]));
         let drop = |k: usize| weight[order[k - 1]] / weight[order[k]].max(f64::MIN_POSITIVE);
-        let cut = (1..n).max_by(|&a, &b| drop(a).total_cmp(&drop(b)))?;
-        let (start, residual) = self.on_face(rhs, &order[..cut]);
-        if residual > ACCEPT_TOL {
-            return None;
-        }
+        let mut cuts: Vec<usize> = (1..n).collect();
+        cuts.sort_unstable_by(|&a, &b| drop(b).total_cmp(&drop(a)));
+        // The largest drops first: the first face that holds `rhs` is the start.
+        let start = cuts.iter().take(FACE_TRIES).find_map(|&cut| {
+            let (start, residual) = self.on_face(rhs, &order[..cut]);
+            (residual <= ACCEPT_TOL).then_some(start)
+        })?;
         // The start's support, completed to a basis by the heaviest columns that keep it
         // nonsingular (at zero: a degenerate vertex).
         let column =

@@ -262,6 +262,13 @@ impl Distributor for Clarabel {
         self.certificate = None;
         match self.decide(w_ext) {
             Err(DistributeError::Infeasible) => Err(self.infeasible(w_ext)),
+            Ok(mut d) => {
+                // clarabel stops with its residual small against the forces; where they dwarf
+                // the wrench, the residual is brought to round-off of the wrench as well.
+                sfc_core::balance(&self.contacts, w_ext, &mut d.forces);
+                d.s = d.forces.iter().map(|f| f[0]).sum();
+                Ok(d)
+            }
             other => other,
         }
     }

@@ -796,6 +796,20 @@ impl Distributor for Native {
     }
 
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        let mut answer = self.decide(w_ext);
+        if let Ok(d) = &mut answer {
+            // An interior point stops with its residual small against the forces; where they
+            // dwarf the wrench, the residual is brought to round-off of the wrench as well.
+            sfc_core::balance(&self.contacts, w_ext, &mut d.forces);
+            d.s = d.forces.iter().map(|f| f[0]).sum();
+        }
+        answer
+    }
+}
+
+impl Native {
+    /// The solve of [`Distributor::distribute`], before its forces are balanced.
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }

@@ -1,0 +1,161 @@
+//! Iterative refinement of equilibrium: the forces of an approximate answer (an interior point's,
+//! which stops when its residual is small against the forces, not against the wrench) corrected
+//! onto `sum_i G_i f_i = -w_ext` (eq. 2-4).
+
+use crate::{Contact, ContactForce, Model, Wrench, characteristic_length};
+use nalgebra::{Matrix6, Vector6};
+
+/// Refinement steps at most (each one least-squares correction).
+const STEPS: usize = 2;
+
+/// Forces whose residual is below this, relative to the wrench's and the contact wrenches' sizes,
+/// are left as they are (round-off: a simplex or Newton answer), at the cost of one pass.
+const SETTLED: f64 = 1e-13;
+
+/// The forces `forces` for `w_ext` on `contacts`, moved by the least correction that cancels
+/// the equilibrium residual: `delta = -J^T (J J^T)^+ r` in the rows scaled as [`crate::verify`]
+/// scales them (moments over the characteristic length), `J` the scaled grasp matrix restricted
+/// to the components each contact's model has (a frictionless contact's normal force only, a
+/// point contact's three), each component counted in units of what its cone allows per newton
+/// of normal force (`mu` tangentially, `mu_s` for the spin moment), so that the correction goes
+/// where the cones have room. The correction is as small as the residual ([`crate::verify`]
+/// weighs the cones after it).
+/// Forces already at round-off ([`SETTLED`]) are left as they are. Returns the residual before
+/// and after, in scaled units (N).
+pub fn balance(contacts: &[Contact], w_ext: &Wrench, forces: &mut [ContactForce]) -> (f64, f64) {
+    let length = characteristic_length(contacts);
+    let scaled = |w: [f64; 6]| -> Vector6<f64> {
+        Vector6::new(
+            w[0],
+            w[1],
+            w[2],
+            w[3] / length,
+            w[4] / length,
+            w[5] / length,
+        )
+    };
+    let residual = |forces: &[ContactForce]| {
+        let mut r = scaled((*w_ext).into());
+        for (c, f) in contacts.iter().zip(forces) {
+            r += scaled(c.wrench(f));
+        }
+        r
+    };
+    let size = |v: &Vector6<f64>| v.fixed_rows::<3>(0).norm() + v.fixed_rows::<3>(3).norm();
+    let mut r = residual(forces);
+    let before = r.norm();
+    let sizes = size(&scaled((*w_ext).into()))
+        + contacts
+            .iter()
+            .zip(forces.iter())
+            .map(|(c, f)| size(&scaled(c.wrench(f))))
+            .sum::<f64>();
+    if before <= SETTLED * sizes {
+        return (before, before);
+    }
+    // The scaled columns of every contact's components, each in units of what its cone allows
+    // per newton of normal force (`mu` for the tangential ones, `mu_s` for the spin moment), so
+    // that the correction goes where the cone has room for it.
+    let columns: Vec<Vec<(usize, f64, Vector6<f64>)>> = contacts
+        .iter()
+        .map(|c| {
+            let (count, room) = match *c.model() {
+                Model::Frictionless => (1, [1.0, 0.0, 0.0, 0.0]),
+                Model::Point { mu } => (3, [1.0, mu, mu, 0.0]),
+                Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
+                    (4, [1.0, mu, mu, mu_s])
+                }
+            };
+            room[..count]
+                .iter()
+                .enumerate()
+                .map(|(k, &unit)| {
+                    let mut e = [0.0; 4];
+                    e[k] = unit;
+                    (k, unit, scaled(c.wrench(&e)))
+                })
+                .collect()
+        })
+        .collect();
+    let mut gram = Matrix6::<f64>::zeros();
+    for (_, _, col) in columns.iter().flatten() {
+        gram += col * col.transpose();
+    }
+    let pinv = gram.svd(true, true);
+    for _ in 0..STEPS {
+        let Ok(y) = pinv.solve(&r, 1e-12 * pinv.singular_values.max()) else {
+            break;
+        };
+        let mut moved = forces.to_vec();
+        for (f, cols) in moved.iter_mut().zip(&columns) {
+            for (k, unit, col) in cols {
+                f[*k] -= unit * col.dot(&y);
+            }
+        }
+        let next = residual(&moved);
+        if next.norm() >= r.norm() {
+            break;
+        }
+        forces.copy_from_slice(&moved);
+        r = next;
+    }
+    (before, r.norm())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+
+    #[test]
+    fn a_perturbed_answer_is_brought_back_to_equilibrium() {
+        let mu = Model::SoftLinear { mu: 0.5, mu_s: 2.0 };
+        let contacts: Vec<Contact> = [1.0_f64, -1.0]
+            .iter()
+            .map(|&x| {
+                Contact::new(
+                    Vec3::new(10.0 * x, 0.0, 0.0),
+                    Vec3::new(-x, 0.0, 0.0),
+                    None,
+                    mu,
+                )
+                .expect("valid")
+            })
+            .collect();
+        // Two opposed soft fingers: forces that balance the wrench they make, then perturbed.
+        let exact = [[5.0, 0.0, 0.5, 0.0], [5.0, 0.0, 0.5, 0.0]];
+        let mut f = exact;
+        let at = |f: &[ContactForce]| {
+            let mut t = [0.0; 6];
+            for (c, f) in contacts.iter().zip(f) {
+                for (t, x) in t.iter_mut().zip(c.wrench(f)) {
+                    *t += x;
+                }
+            }
+            t
+        };
+        let total = at(&exact);
+        let w_here = Wrench::new(
+            -total[0], -total[1], -total[2], -total[3], -total[4], -total[5],
+        );
+        f[0][1] += 1e-6;
+        f[1][3] -= 3e-6;
+        let (before, after) = balance(&contacts, &w_here, &mut f);
+        assert!(before > 1e-7, "{before}");
+        assert!(after < 1e-14 * 10.0, "{after}");
+        for (a, b) in f.iter().flatten().zip(exact.iter().flatten()) {
+            assert!((a - b).abs() < 1e-5, "{f:?}");
+        }
+        // A frictionless contact keeps only its normal force.
+        let plain: Vec<Contact> = contacts
+            .iter()
+            .map(|c| {
+                Contact::new(*c.position(), *c.normal(), None, Model::Frictionless).expect("valid")
+            })
+            .collect();
+        let mut g = [[1.0 + 1e-6, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
+        let (_, after) = balance(&plain, &Wrench::zeros(), &mut g);
+        assert!(after < 1e-14, "{after}");
+        assert!(g.iter().all(|f| f[1..] == [0.0; 3]), "{g:?}");
+    }
+}
