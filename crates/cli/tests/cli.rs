@@ -506,6 +506,39 @@ fn a_long_trajectory_is_written_and_summarized_as_its_parts() {
     }
 }
 
+/// A reader that stops early (`sfc solve ... | head -1`) ends sfc quietly: exit status 0, nothing
+/// on standard error.
+#[test]
+fn a_closed_pipe_ends_sfc_quietly() {
+    use std::io::BufRead;
+    let path = write_temp("pipe.json", &flask_file("20000"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sfc"))
+        .args([
+            "solve",
+            path.to_str().expect("a path"),
+            "--method",
+            "polar",
+            "--format",
+            "jsonl",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sfc runs");
+    let mut first = String::new();
+    std::io::BufReader::new(child.stdout.take().expect("stdout"))
+        .read_line(&mut first)
+        .expect("a line");
+    assert!(first.contains("\"i\":0"), "{first}");
+    let out = child.wait_with_output().expect("sfc exits");
+    assert!(out.status.success(), "{:?}", out.status);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("sfc-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary folder");
