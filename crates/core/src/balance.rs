@@ -12,94 +12,121 @@ const STEPS: usize = 2;
 /// are left as they are (round-off: a simplex or Newton answer), at the cost of one pass.
 const SETTLED: f64 = 1e-13;
 
-/// The forces `forces` for `w_ext` on `contacts`, moved by the least correction that cancels
-/// the equilibrium residual: `delta = -J^T (J J^T)^+ r` in the rows scaled as [`crate::verify`]
-/// scales them (moments over the characteristic length), `J` the scaled grasp matrix restricted
-/// to the components each contact's model has (a frictionless contact's normal force only, a
-/// point contact's three), each component counted in units of what its cone allows per newton
-/// of normal force (`mu` tangentially, `mu_s` for the spin moment), so that the correction goes
+/// The least correction that brings the forces of an answer onto equilibrium, for one grasp
+/// (built once: the scaled columns and the pseudo-inverse of their Gram matrix).
+///
+/// The forces move by `delta = -J^T (J J^T)^+ r` in the rows scaled as [`crate::verify`] scales
+/// them (moments over the characteristic length), `J` the scaled grasp matrix restricted to the
+/// components each contact's model has (a frictionless contact's normal force only, a point
+/// contact's three), each component counted in units of what its cone allows per newton of
+/// normal force (`mu` tangentially, `mu_s` for the spin moment), so that the correction goes
 /// where the cones have room. The correction is as small as the residual ([`crate::verify`]
 /// weighs the cones after it).
-/// Forces already at round-off ([`SETTLED`]) are left as they are. Returns the residual before
-/// and after, in scaled units (N).
-pub fn balance(contacts: &[Contact], w_ext: &Wrench, forces: &mut [ContactForce]) -> (f64, f64) {
-    let length = characteristic_length(contacts);
-    let scaled = |w: [f64; 6]| -> Vector6<f64> {
-        Vector6::new(
-            w[0],
-            w[1],
-            w[2],
-            w[3] / length,
-            w[4] / length,
-            w[5] / length,
-        )
-    };
-    let residual = |forces: &[ContactForce]| {
-        let mut r = scaled((*w_ext).into());
-        for (c, f) in contacts.iter().zip(forces) {
-            r += scaled(c.wrench(f));
+#[derive(Debug, Clone)]
+pub struct Balance {
+    contacts: Vec<Contact>,
+    length: f64,
+    /// Per contact: (component, its unit, its scaled column).
+    columns: Vec<Vec<(usize, f64, Vector6<f64>)>>,
+    gram: nalgebra::SVD<f64, nalgebra::U6, nalgebra::U6>,
+}
+
+impl Balance {
+    /// The correction for the grasp of `contacts`.
+    pub fn new(contacts: &[Contact]) -> Self {
+        let length = characteristic_length(contacts);
+        let columns: Vec<Vec<(usize, f64, Vector6<f64>)>> = contacts
+            .iter()
+            .map(|c| {
+                let (count, room) = match *c.model() {
+                    Model::Frictionless => (1, [1.0, 0.0, 0.0, 0.0]),
+                    Model::Point { mu } => (3, [1.0, mu, mu, 0.0]),
+                    Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
+                        (4, [1.0, mu, mu, mu_s])
+                    }
+                };
+                room[..count]
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &unit)| {
+                        let mut e = [0.0; 4];
+                        e[k] = unit;
+                        (k, unit, scaled(c.wrench(&e), length))
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut gram = Matrix6::<f64>::zeros();
+        for (_, _, col) in columns.iter().flatten() {
+            gram += col * col.transpose();
+        }
+        Balance {
+            contacts: contacts.to_vec(),
+            length,
+            columns,
+            gram: gram.svd(true, true),
+        }
+    }
+
+    /// The scaled residual `sum_i G_i f_i + w_ext`.
+    fn residual(&self, w_ext: &Wrench, forces: &[ContactForce]) -> Vector6<f64> {
+        let mut r = scaled((*w_ext).into(), self.length);
+        for (c, f) in self.contacts.iter().zip(forces) {
+            r += scaled(c.wrench(f), self.length);
         }
         r
-    };
-    let size = |v: &Vector6<f64>| v.fixed_rows::<3>(0).norm() + v.fixed_rows::<3>(3).norm();
-    let mut r = residual(forces);
-    let before = r.norm();
-    let sizes = size(&scaled((*w_ext).into()))
-        + contacts
-            .iter()
-            .zip(forces.iter())
-            .map(|(c, f)| size(&scaled(c.wrench(f))))
-            .sum::<f64>();
-    if before <= SETTLED * sizes {
-        return (before, before);
     }
-    // The scaled columns of every contact's components, each in units of what its cone allows
-    // per newton of normal force (`mu` for the tangential ones, `mu_s` for the spin moment), so
-    // that the correction goes where the cone has room for it.
-    let columns: Vec<Vec<(usize, f64, Vector6<f64>)>> = contacts
-        .iter()
-        .map(|c| {
-            let (count, room) = match *c.model() {
-                Model::Frictionless => (1, [1.0, 0.0, 0.0, 0.0]),
-                Model::Point { mu } => (3, [1.0, mu, mu, 0.0]),
-                Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
-                    (4, [1.0, mu, mu, mu_s])
-                }
-            };
-            room[..count]
+
+    /// `forces` for `w_ext` corrected onto equilibrium (at most [`STEPS`] steps, each kept only
+    /// if it shrinks the residual). Forces already at round-off ([`SETTLED`]) are left as they
+    /// are, at the cost of one pass. Returns the residual before and after, in scaled units (N).
+    pub fn apply(&self, w_ext: &Wrench, forces: &mut [ContactForce]) -> (f64, f64) {
+        let size = |v: &Vector6<f64>| v.fixed_rows::<3>(0).norm() + v.fixed_rows::<3>(3).norm();
+        let mut r = self.residual(w_ext, forces);
+        let before = r.norm();
+        let sizes = size(&scaled((*w_ext).into(), self.length))
+            + self
+                .contacts
                 .iter()
-                .enumerate()
-                .map(|(k, &unit)| {
-                    let mut e = [0.0; 4];
-                    e[k] = unit;
-                    (k, unit, scaled(c.wrench(&e)))
-                })
-                .collect()
-        })
-        .collect();
-    let mut gram = Matrix6::<f64>::zeros();
-    for (_, _, col) in columns.iter().flatten() {
-        gram += col * col.transpose();
-    }
-    let pinv = gram.svd(true, true);
-    for _ in 0..STEPS {
-        let Ok(y) = pinv.solve(&r, 1e-12 * pinv.singular_values.max()) else {
-            break;
-        };
+                .zip(forces.iter())
+                .map(|(c, f)| size(&scaled(c.wrench(f), self.length)))
+                .sum::<f64>();
+        if before <= SETTLED * sizes {
+            return (before, before);
+        }
+        let cut = 1e-12 * self.gram.singular_values.max();
         let mut moved = forces.to_vec();
-        for (f, cols) in moved.iter_mut().zip(&columns) {
-            for (k, unit, col) in cols {
-                f[*k] -= unit * col.dot(&y);
+        for _ in 0..STEPS {
+            let Ok(y) = self.gram.solve(&r, cut) else {
+                break;
+            };
+            moved.copy_from_slice(forces);
+            for (f, cols) in moved.iter_mut().zip(&self.columns) {
+                for (k, unit, col) in cols {
+                    f[*k] -= unit * col.dot(&y);
+                }
             }
+            let next = self.residual(w_ext, &moved);
+            if next.norm() >= r.norm() {
+                break;
+            }
+            forces.copy_from_slice(&moved);
+            r = next;
         }
-        let next = residual(&moved);
-        if next.norm() >= r.norm() {
-            break;
-        }
-        forces.copy_from_slice(&moved);
-        r = next;
+        (before, r.norm())
     }
-    (before, r.norm())
+}
+
+/// A wrench in the rows [`crate::verify`] weighs: moments over the characteristic length.
+fn scaled(w: [f64; 6], length: f64) -> Vector6<f64> {
+    Vector6::new(
+        w[0],
+        w[1],
+        w[2],
+        w[3] / length,
+        w[4] / length,
+        w[5] / length,
+    )
 }
 
 #[cfg(test)]
@@ -140,7 +167,7 @@ mod tests {
         );
         f[0][1] += 1e-6;
         f[1][3] -= 3e-6;
-        let (before, after) = balance(&contacts, &w_here, &mut f);
+        let (before, after) = Balance::new(&contacts).apply(&w_here, &mut f);
         assert!(before > 1e-7, "{before}");
         assert!(after < 1e-14 * 10.0, "{after}");
         for (a, b) in f.iter().flatten().zip(exact.iter().flatten()) {
@@ -154,7 +181,7 @@ mod tests {
             })
             .collect();
         let mut g = [[1.0 + 1e-6, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
-        let (_, after) = balance(&plain, &Wrench::zeros(), &mut g);
+        let (_, after) = Balance::new(&plain).apply(&Wrench::zeros(), &mut g);
         assert!(after < 1e-14, "{after}");
         assert!(g.iter().all(|f| f[1..] == [0.0; 3]), "{g:?}");
     }

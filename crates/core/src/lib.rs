@@ -35,7 +35,7 @@ mod nnls;
 mod rowspace;
 mod verify;
 
-pub use balance::balance;
+pub use balance::Balance;
 pub use certificate::{
     CertificateError, certifies_infeasible, certifies_infeasible_linearized, exact_certificate,
     linearized_certificate, support_dual, wrench_size,

@@ -28,6 +28,8 @@ pub const SOCP_TOL: f64 = 1e-10;
 /// The exact SOCP of one grasp on clarabel, as a [`Distributor`] (`socp --backend clarabel`).
 pub struct Clarabel {
     contacts: Vec<Contact>,
+    /// The correction of clarabel's forces onto equilibrium.
+    balance: sfc_core::Balance,
     /// Offset of contact `i`'s force in `x`; its dimension is the model's.
     offsets: Vec<usize>,
     space: RowSpace,
@@ -211,6 +213,7 @@ impl Clarabel {
             None
         };
         Ok(Clarabel {
+            balance: sfc_core::Balance::new(&contacts),
             contacts,
             offsets,
             space,
@@ -265,7 +268,7 @@ impl Distributor for Clarabel {
             Ok(mut d) => {
                 // clarabel stops with its residual small against the forces; where they dwarf
                 // the wrench, the residual is brought to round-off of the wrench as well.
-                sfc_core::balance(&self.contacts, w_ext, &mut d.forces);
+                self.balance.apply(w_ext, &mut d.forces);
                 d.s = d.forces.iter().map(|f| f[0]).sum();
                 Ok(d)
             }

@@ -406,6 +406,8 @@ pub enum Path {
 #[derive(Debug, Clone)]
 pub struct Native {
     contacts: Vec<Contact>,
+    /// The correction of an interior point's forces onto equilibrium.
+    balance: sfc_core::Balance,
     layout: Vec<Layout>,
     blocks: Blocks,
     /// `D`: 1 on force rows, `1 / L` on moment rows.
@@ -503,6 +505,7 @@ impl Native {
             active_start: StartChoice::default(),
             path: None,
             metric,
+            balance: sfc_core::Balance::new(&contacts),
             contacts,
             layout,
             blocks,
@@ -800,7 +803,7 @@ impl Distributor for Native {
         if let Ok(d) = &mut answer {
             // An interior point stops with its residual small against the forces; where they
             // dwarf the wrench, the residual is brought to round-off of the wrench as well.
-            sfc_core::balance(&self.contacts, w_ext, &mut d.forces);
+            self.balance.apply(w_ext, &mut d.forces);
             d.s = d.forces.iter().map(|f| f[0]).sum();
         }
         answer
