@@ -132,23 +132,11 @@ fn scaled(w: [f64; 6], length: f64) -> Vector6<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vec3;
 
     #[test]
     fn a_perturbed_answer_is_brought_back_to_equilibrium() {
         let mu = Model::SoftLinear { mu: 0.5, mu_s: 2.0 };
-        let contacts: Vec<Contact> = [1.0_f64, -1.0]
-            .iter()
-            .map(|&x| {
-                Contact::new(
-                    Vec3::new(10.0 * x, 0.0, 0.0),
-                    Vec3::new(-x, 0.0, 0.0),
-                    None,
-                    mu,
-                )
-                .expect("valid")
-            })
-            .collect();
+        let contacts = crate::testing::opposed(mu);
         // Two opposed soft fingers: forces that balance the wrench they make, then perturbed.
         let exact = [[5.0, 0.0, 0.5, 0.0], [5.0, 0.0, 0.5, 0.0]];
         let mut f = exact;
@@ -174,12 +162,7 @@ mod tests {
             assert!((a - b).abs() < 1e-5, "{f:?}");
         }
         // A frictionless contact keeps only its normal force.
-        let plain: Vec<Contact> = contacts
-            .iter()
-            .map(|c| {
-                Contact::new(*c.position(), *c.normal(), None, Model::Frictionless).expect("valid")
-            })
-            .collect();
+        let plain = crate::testing::opposed(Model::Frictionless);
         let mut g = [[1.0 + 1e-6, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
         let (_, after) = Balance::new(&plain).apply(&Wrench::zeros(), &mut g);
         assert!(after < 1e-14, "{after}");

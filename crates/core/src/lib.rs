@@ -35,6 +35,10 @@ mod nnls;
 mod rowspace;
 mod verify;
 
+/// Grasps the unit tests of several modules share.
+#[cfg(test)]
+mod testing;
+
 pub use balance::Balance;
 pub use certificate::{
     CertificateError, certifies_infeasible, certifies_infeasible_linearized, exact_certificate,

@@ -175,22 +175,11 @@ pub fn verify(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Model, Vec3};
+    use crate::Model;
 
     /// Two opposed frictionless fingers along x.
     fn opposed() -> Vec<Contact> {
-        [1.0_f64, -1.0]
-            .iter()
-            .map(|&x| {
-                Contact::new(
-                    Vec3::new(10.0 * x, 0.0, 0.0),
-                    Vec3::new(-x, 0.0, 0.0),
-                    None,
-                    Model::Frictionless,
-                )
-                .expect("valid")
-            })
-            .collect()
+        crate::testing::opposed(Model::Frictionless)
     }
 
     fn answer(f0: f64, f1: f64) -> Distribution {

@@ -376,19 +376,7 @@ mod tests {
     /// Bit for bit: both readings round correctly (serde_json with `float_roundtrip`).
     #[test]
     fn the_fast_reading_equals_the_reference_on_every_suite_file() {
-        let mut files: Vec<String> = crate::suite::random_cases(30)
-            .into_iter()
-            .chain(crate::suite::flask_cases())
-            .map(|c| {
-                Scenario {
-                    name: c.label,
-                    contacts: c.contacts,
-                    wrenches: c.wrenches,
-                    times: Some(vec![0.5; 0]).filter(|_| false),
-                }
-                .to_json()
-            })
-            .collect();
+        let mut files = crate::suite::files(30);
         files.push(GOOD.to_string());
         files.push(GOOD.replace('\n', " "));
         files.push(

@@ -355,19 +355,7 @@ mod tests {
     }"#;
 
     fn plain_files() -> Vec<String> {
-        let mut files: Vec<String> = crate::suite::random_cases(10)
-            .into_iter()
-            .chain(crate::suite::flask_cases())
-            .map(|c| {
-                Scenario {
-                    name: c.label,
-                    contacts: c.contacts,
-                    wrenches: c.wrenches,
-                    times: None,
-                }
-                .to_json()
-            })
-            .collect();
+        let mut files = crate::suite::files(10);
         files.push(GOOD.to_string());
         files.push(GOOD.replace(['\n', ' '], ""));
         files.push(GOOD.replace("\"times\": [0.0, 0.25]", "\"times\": null"));

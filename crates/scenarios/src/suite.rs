@@ -173,3 +173,22 @@ pub fn large_cases() -> Vec<Case> {
     }
     out
 }
+
+/// The first `random` random cases and the flask cases as scenario files (no times): what the
+/// tests of the file readers read.
+#[cfg(test)]
+pub(crate) fn files(random: u64) -> Vec<String> {
+    random_cases(random)
+        .into_iter()
+        .chain(flask_cases())
+        .map(|c| {
+            crate::Scenario {
+                name: c.label,
+                contacts: c.contacts,
+                wrenches: c.wrenches,
+                times: None,
+            }
+            .to_json()
+        })
+        .collect()
+}
