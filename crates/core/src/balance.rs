@@ -77,9 +77,10 @@ impl Balance {
         r
     }
 
-    /// `forces` for `w_ext` corrected onto equilibrium (at most [`STEPS`] steps, each kept only
-    /// if it shrinks the residual). Forces already at round-off ([`SETTLED`]) are left as they
-    /// are, at the cost of one pass. Returns the residual before and after, in scaled units (N).
+    /// `forces` for `w_ext` corrected onto equilibrium (at most two steps, each kept only if it
+    /// shrinks the residual). Forces already at round-off (a residual below 1e-13 of the wrench's
+    /// and the contact wrenches' sizes) are left as they are, at the cost of one pass. Returns the
+    /// residual before and after, in scaled units (N).
     pub fn apply(&self, w_ext: &Wrench, forces: &mut [ContactForce]) -> (f64, f64) {
         let size = |v: &Vector6<f64>| v.fixed_rows::<3>(0).norm() + v.fixed_rows::<3>(3).norm();
         let mut r = self.residual(w_ext, forces);

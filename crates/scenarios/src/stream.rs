@@ -181,7 +181,7 @@ fn after_wrenches(rest: &str) -> Option<Vec<(String, String)>> {
 impl Scenario {
     /// The scenario file `r` read while its wrenches are used: `consume` gets the name, the
     /// validated contacts and the wrenches in order, which a second thread reads from `r` as
-    /// `consume` takes them (see [`crate::stream`]), so that reading and using a long trajectory
+    /// `consume` takes them (in blocks of 256 KB, into one reused window), so that reading and using a long trajectory
     /// overlap and the file is never all in memory.
     ///
     /// The answer is `consume`'s only if the whole file is valid; otherwise it is the error
