@@ -23,6 +23,8 @@ pub struct Reduced {
     space: RowSpace,
     /// `U_r^T D W`, row-major: `rows[i][j]`.
     pub rows: Vec<Vec<f64>>,
+    /// `|a_j|`, the norm of each column in the reduced rows.
+    norms: Vec<f64>,
 }
 
 /// What stands behind a backend's "cannot be balanced": the certificate of the last infeasible
@@ -86,7 +88,17 @@ impl Reduced {
         let rows = (0..space.rank())
             .map(|i| reduced.iter().map(|col| col[i]).collect())
             .collect();
-        Reduced { space, rows }
+        let norms = reduced
+            .iter()
+            .map(|col| {
+                col[..space.rank()]
+                    .iter()
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect();
+        Reduced { space, rows, norms }
     }
 
     /// See [`RowSpace::rhs`].
@@ -253,10 +265,6 @@ impl Reduced {
 
     /// `|a_j|`, the norm of column `j` in the reduced rows.
     pub fn column_norm(&self, j: usize) -> f64 {
-        self.rows
-            .iter()
-            .map(|row| row[j] * row[j])
-            .sum::<f64>()
-            .sqrt()
+        self.norms[j]
     }
 }

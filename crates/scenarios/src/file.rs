@@ -128,17 +128,26 @@ fn frame(text: &str) -> Option<Frame<'_>> {
         return None;
     }
     let value = |key: &str| members.iter().find(|(k, _)| *k == key).map(|(_, v)| *v);
-    let name = match value("name") {
-        Some(v) => serde_json::from_str::<String>(v).ok()?,
-        None => String::new(),
-    };
-    let contacts = serde_json::from_str::<Vec<ContactFile>>(value("contacts")?).ok()?;
+    let (name, contacts) = name_and_contacts(value)?;
     Some(Frame {
         name,
         contacts,
         wrenches: value("wrenches")?,
         times: value("times").filter(|t| *t != "null"),
     })
+}
+
+/// The name (empty if not given) and the contacts, read by serde from their members' text
+/// (`value` gives a member's text by key); `None` where either does not parse.
+pub(crate) fn name_and_contacts<'a>(
+    value: impl Fn(&str) -> Option<&'a str>,
+) -> Option<(String, Vec<ContactFile>)> {
+    let name = match value("name") {
+        Some(v) => serde_json::from_str::<String>(v).ok()?,
+        None => String::new(),
+    };
+    let contacts = serde_json::from_str::<Vec<ContactFile>>(value("contacts")?).ok()?;
+    Some((name, contacts))
 }
 
 /// The fast reading of a plain file ([`frame`]). The two number arrays are read at once (and a

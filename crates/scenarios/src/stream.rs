@@ -11,7 +11,7 @@
 //! a row it refuses, anything the fast reading refuses) is read again from its start by
 //! [`Scenario::from_json`], whose answer, or error naming the field, is the one given.
 
-use crate::file::{ContactFile, check_times, contacts_of, plain};
+use crate::file::{check_times, contacts_of, name_and_contacts, plain};
 use crate::numbers::{list, members, members_until, row, skip_ws};
 use crate::{Scenario, ScenarioError, check_wrench};
 use sfc_core::{Contact, Wrench};
@@ -230,14 +230,8 @@ fn stream_with<T, R: Read + Seek + Send>(
         }
     };
     let value = |key: &str| head.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
-    let name = match value("name") {
-        Some(v) => serde_json::from_str::<String>(v).ok(),
-        None => Some(String::new()),
-    };
-    let contacts = value("contacts")
-        .and_then(|v| serde_json::from_str::<Vec<ContactFile>>(v).ok())
-        .and_then(|c| contacts_of(&c).ok());
-    let (Some(name), Some(contacts), true) = (name, contacts, buf.get(at) == Some(&b'[')) else {
+    let head_read = name_and_contacts(value).and_then(|(n, c)| Some((n, contacts_of(&c).ok()?)));
+    let (Some((name, contacts)), true) = (head_read, buf.get(at) == Some(&b'[')) else {
         return whole(r, &mut consume);
     };
     let head_times = value("times").map(str::to_string);
