@@ -255,3 +255,42 @@ fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
         );
     }
 }
+
+/// Hard cases whose polar set is unbounded along directions the objective does not see: the
+/// interior point's iterate drifted out along them, so that its point at the limit was too long
+/// for its loads' round-off (the first seven) or it broke down before the limit (the last two).
+/// The bounded problem's point proves them; clarabel's own certificate agrees.
+#[test]
+fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
+    let drifting = [
+        (5218, 1),
+        (21136, 2),
+        (45017, 2),
+        (55807, 0),
+        (79768, 1),
+        (93196, 1),
+        (94546, 0),
+        (31615, 0),
+        (57486, 2),
+    ];
+    for (seed, wrench) in drifting {
+        let case = sfc_scenarios::hard::case(seed).expect("the case");
+        let w = case.wrenches[wrench];
+        let mut native = Native::new(case.contacts.clone());
+        match native.distribute(&w) {
+            Err(DistributeError::Infeasible) => {}
+            other => panic!("seed {seed} wrench {wrench}: {other:?}"),
+        }
+        let u = native.certificate().expect("a certificate");
+        certifies(&case.contacts, &w, &u)
+            .unwrap_or_else(|e| panic!("seed {seed} wrench {wrench}: {e}"));
+        let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("built");
+        assert!(
+            matches!(clarabel.distribute(&w), Err(DistributeError::Infeasible)),
+            "seed {seed} wrench {wrench}: clarabel"
+        );
+        let v = clarabel.certificate().expect("clarabel's certificate");
+        certifies(&case.contacts, &w, &v)
+            .unwrap_or_else(|e| panic!("seed {seed} wrench {wrench}, clarabel: {e}"));
+    }
+}

@@ -47,6 +47,15 @@
 //!    path at relative gaps 1e-2, 1e-3 and 1e-6 (the crossover) and once more when it ends
 //!    without a certificate.
 //!
+//! Where no forces balance the wrench, the polar set is unbounded, often also along directions
+//! the objective does not see, on which every load decreases; the barrier then grows without
+//! bound along them, and the iterate drifts out along them as it climbs. Its point at the limit
+//! can be so long that the loads near 1 are round-off, or it breaks down before the limit. The
+//! certificate then comes from the **bounded problem**: the same interior point on the polar set
+//! cut by a box (twelve half-lines) and with cones `1e-6` wider than the exact ones, in boxes
+//! grown by what each one's optimum lacks of the limit; its point is short, and its loads keep a
+//! margin over their round-off.
+//!
 //! # What it promises
 //!
 //! It stops only on a certificate, each checked on the original data:
@@ -192,6 +201,26 @@ const WORKING_GROW: usize = 8;
 
 /// A block outside the working set whose load exceeds 1 by this joins it.
 const WORKING_TOL: f64 = 1e-12;
+
+/// The first box of [`Native::bounded_point`], its half side in units of the amplification
+/// limit (a point of `u`-space whose objective reaches the limit has length at least that,
+/// in the scaled rows), and how many boxes are tried.
+const BOX_START: f64 = 4.0;
+const BOX_TRIES: usize = 4;
+
+/// How much larger than the limit asks the next box is (see [`Native::prove`]).
+const BOX_MARGIN: f64 = 64.0;
+
+/// A box's optimum must exceed the last one's by this factor for the search to go on.
+const BOX_GROWTH: f64 = 1.5;
+
+/// How much wider than the exact cones the bounded problem's cones are (friction and spin
+/// rows scaled by `1 + WIDEN`).
+const WIDEN: f64 = 1e-6;
+
+/// How far past the amplification limit the bounded problem climbs: the margin by which a
+/// point scaled back onto the polar set (by its loads' round-off) still reaches the limit.
+const BOX_REACH: f64 = 2.0;
 
 /// Where a contact's force is read from.
 #[derive(Debug, Clone, Copy)]
@@ -571,20 +600,106 @@ impl Native {
     }
 
     /// "Cannot be balanced" on the evidence of `y`, a point of the polar set (in the iteration's
-    /// coordinates) whose objective reaches the amplification limit: back in the original units
-    /// (`u = D x` has the loads of `y`, and `-w_ext^T u = scale c^T y`), scaled onto the exact
-    /// polar set with the objective at the limit (a point far beyond it has loads of round-off
-    /// size in the original units) and accepted only as the core's certificate
-    /// ([`sfc_core::exact_certificate`]); otherwise the decision is not proven:
-    /// [`DistributeError::Unproven`].
-    fn infeasible(&mut self, w_ext: &Wrench, y: &V6) -> DistributeError {
-        let u = self.original_units(y);
-        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
-        match self.certificate {
-            Some(_) => DistributeError::Infeasible,
-            None => DistributeError::Unproven {
+    /// coordinates) whose objective reaches the amplification limit, if [`Native::prove`]
+    /// proves it; otherwise the decision is not proven: [`DistributeError::Unproven`].
+    fn infeasible(&mut self, w_ext: &Wrench, y: &V6, c: &V6, goal: &ipm::Goal) -> DistributeError {
+        if self.prove(w_ext, Some(y), c, goal) {
+            DistributeError::Infeasible
+        } else {
+            DistributeError::Unproven {
                 method: "socp".to_string(),
-            },
+            }
+        }
+    }
+
+    /// Looks for the certificate of "cannot be balanced" and keeps it if the core accepts it
+    /// ([`sfc_core::exact_certificate`]): first `y` if given (the interior point's point at the
+    /// limit), back in the original units (`u = D x` has the loads of `y`, and `-w_ext^T u =
+    /// scale c^T y`) and scaled onto the exact polar set; then the point of the bounded problem
+    /// ([`Native::bounded_point`]) in boxes grown by what each one's optimum lacks of the limit,
+    /// until the objective stops growing with the box (the polar set is bounded in the
+    /// objective's direction: the wrench can be balanced).
+    fn prove(&mut self, w_ext: &Wrench, y: Option<&V6>, c: &V6, goal: &ipm::Goal) -> bool {
+        self.certificate = y.and_then(|y| {
+            sfc_core::exact_certificate(&self.contacts, w_ext, &[self.original_units(y)])
+        });
+        let (mut size, mut last) = (BOX_START, 0.0);
+        for _ in 0..BOX_TRIES {
+            if self.certificate.is_some() {
+                break;
+            }
+            match self.bounded_point(c, goal, size) {
+                Some(Ok(y)) => {
+                    let u = self.original_units(&y);
+                    self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
+                    break;
+                }
+                // Along a ray the objective grows with the box: the next box is as much larger
+                // as the limit asks, and more, so that the point found is well inside the
+                // polar set rather than on its boundary.
+                Some(Err(q)) if q.is_finite() && q > BOX_GROWTH * last => {
+                    size *= (BOX_MARGIN * BOX_REACH / q).max(4.0);
+                    last = q;
+                }
+                _ => break,
+            }
+        }
+        self.certificate.is_some()
+    }
+
+    /// The blocks of the bounded problem: the polar set cut by the box `|x_i| <= size *
+    /// MAX_AMPLIFICATION` (`x` the point in the scaled rows' `u`-space, [`Metric::point`]; a
+    /// point whose objective reaches the limit has length at least `MAX_AMPLIFICATION` there),
+    /// as twelve half-lines after the grasp's blocks, the cones' friction and spin rows scaled
+    /// by `1 + WIDEN`.
+    ///
+    /// Where the polar set is unbounded along directions `d` that the objective does not see
+    /// (`c^T d <= 0`) and every load decreases on, the barrier grows without bound along them:
+    /// the interior point's iterate drifts out along them, until round-off at the cones'
+    /// boundary stops it, or until it reaches the limit at a point `1e5` times longer than the
+    /// objective needs, whose loads near 1 are computed from terms so large that their
+    /// round-off exceeds the slack. In the box the barrier is bounded and the iterate stays as
+    /// short as the box.
+    fn bounded_blocks(&self, size: f64) -> Blocks {
+        let mut blocks = self.blocks.clone();
+        each_block!(blocks, b => {
+            let mut rows = *b.rows();
+            for row in rows.iter_mut().skip(1) {
+                *row = row.map(|v| v * (1.0 + WIDEN));
+            }
+            b.set_rows(rows);
+        });
+        let bound = size * MAX_AMPLIFICATION;
+        for i in 0..6 {
+            let unit: V6 = std::array::from_fn(|k| if k == i { 1.0 } else { 0.0 });
+            let row = self.metric.row(&unit);
+            if dot6(&row, &row) > 0.0 {
+                for sign in [1.0, -1.0] {
+                    blocks.b1.push(Block::new([row.map(|v| sign * v / bound)]));
+                }
+            }
+        }
+        blocks
+    }
+
+    /// A point of the bounded problem's polar set ([`Native::bounded_blocks`], the box of
+    /// `size`) whose objective reaches [`BOX_REACH`] times the
+    /// amplification limit (`Ok`); or, if the box holds none, how far its optimum got, as a
+    /// fraction of the limit (`Err`); `None` if the solve ended without either. The widened
+    /// cones' polar set lies inside the exact one with a margin of `WIDEN h(g)` at every contact,
+    /// so a contact whose load is near 1 at such a point is not near it in the exact cones
+    /// unless its `g` is small, which keeps its round-off small too.
+    fn bounded_point(&self, c: &V6, goal: &ipm::Goal, size: f64) -> Option<Result<V6, f64>> {
+        let mut blocks = self.bounded_blocks(size);
+        let reach = ipm::Goal {
+            limit: BOX_REACH * goal.limit,
+            wrench: goal.wrench,
+        };
+        let mut y = [0.0; 6];
+        match ipm::iterate(&mut blocks, &mut y, c, &self.metric, &reach, None, None).0 {
+            Ok(End::Infeasible(y)) => Some(Ok(y)),
+            Ok(End::Optimal { .. }) => Some(Err(dot6(c, &y) / goal.limit)),
+            _ => None,
         }
     }
 
@@ -868,7 +983,7 @@ impl Native {
                 self.path = Some(Path::WorkingSet);
                 return Ok(self.optimum(lower, scale, counters));
             }
-            Some(Err(y)) => return Err(self.infeasible(w_ext, &y)),
+            Some(Err(y)) => return Err(self.infeasible(w_ext, &y, &c, &goal)),
             None => {}
         }
         let mut warm = self.choose_warm().then_some(WARM_THETA);
@@ -896,18 +1011,24 @@ impl Native {
                 self.active.as_mut(),
             );
         }
-        if end.is_err()
-            && let Some((lower, mut counters)) = self.by_last_iterate(&c, &goal)
-        {
-            counters.iterations += u64::from(iterations);
-            self.path = Some(Path::ActiveSet);
-            return Ok(self.optimum(lower, scale, counters));
+        if end.is_err() {
+            // No certificate: the active set read off the last iterate, or, for a wrench that
+            // cannot be balanced whose iterate drifted out before the limit, the bounded problem.
+            if let Some((lower, mut counters)) = self.by_last_iterate(&c, &goal) {
+                counters.iterations += u64::from(iterations);
+                self.path = Some(Path::ActiveSet);
+                return Ok(self.optimum(lower, scale, counters));
+            }
+            if self.prove(w_ext, None, &c, &goal) {
+                return Err(DistributeError::Infeasible);
+            }
         }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
         if self.warm_ready {
             self.start.record(warm.is_some(), f64::from(iterations));
         }
-        match end? {
+        let end = end?;
+        match end {
             End::Optimal { lower } => Ok(self.interior_optimum(
                 lower,
                 scale,
@@ -925,7 +1046,7 @@ impl Native {
                 };
                 Ok(self.optimum(lower, scale, counters))
             }
-            End::Infeasible(y) => Err(self.infeasible(w_ext, &y)),
+            End::Infeasible(y) => Err(self.infeasible(w_ext, &y, &c, &goal)),
         }
     }
 }
