@@ -105,12 +105,12 @@ impl Polar {
 
     /// Turns the warm start on (default) or off: off, every solve starts at `u = 0` and runs
     /// phase 1, as the paper's algorithm does for every point. On, a small grasp (below
-    /// [`crate::lp::PRIMAL_COLD_MIN`] primitive wrenches) always continues from the last vertex; on a
-    /// large one the warm walk runs a ratio test over every column per pivot and, far from the
-    /// last vertex, loses to the cold primal simplex (measured: the scaling family at `l` near
-    /// 2000 and more, `reports/scaling.csv`), so the method keeps the mean columns visited by
-    /// warm and by cold solves and starts warm only while warm is the cheaper
-    /// ([`StartChoice`]; the other way is tried every 16th solve).
+    /// [`crate::lp::PRIMAL_COLD_MIN`] primitive wrenches) always continues the walk from the last
+    /// vertex; a large one runs the primal simplex from the last optimum's basis (a walk's ratio
+    /// test over every column per pivot would cost more than its pricing of one segment). A warm
+    /// start far from the last optimum can still cost more than a cold one, so on a large grasp
+    /// the method keeps the mean columns visited by warm and by cold solves and starts warm only
+    /// while warm is the cheaper ([`StartChoice`]; the other way is tried every 16th solve).
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self

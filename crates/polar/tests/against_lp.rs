@@ -136,3 +136,35 @@ fn the_primal_cold_path_does_not_cycle_on_a_degenerate_axis_moment() {
     let (ok, _) = check(&case.label, &g, &case.wrenches);
     assert!(ok >= 15, "{ok}");
 }
+
+/// Along a trajectory on a large grasp (eight soft-elliptic fingers at `J = 64, K = 4` and `J =
+/// 128, K = 8`: 2 048 and 8 192 columns, a closed path of 64 wrenches), the warm start is the
+/// primal simplex from the last optimum's basis: every answer equals the reference, and the warm
+/// solves visit fewer columns than the cold ones.
+#[test]
+fn a_trajectory_on_a_large_grasp_is_followed_by_the_warm_primal_simplex() {
+    for (j, k) in [(64, 4), (128, 8)] {
+        let case = sfc_scenarios::scaling::ScalingCase { m: 8, j, k };
+        let contacts = sfc_scenarios::scaling::contacts(case).expect("the grasp");
+        let g = Grasp::new(contacts, Linearization::new(j, k).expect("valid (J, K)"))
+            .expect("valid grasp");
+        assert!(g.len() >= sfc_polar::lp::PRIMAL_COLD_MIN);
+        let path = sfc_scenarios::scaling::path(case, 64);
+        let (ok, _) = check(&format!("J = {j}, K = {k}"), &g, &path);
+        assert_eq!(ok, path.len());
+        let mut work = [0u64; 2];
+        for (slot, warm) in [(0, true), (1, false)] {
+            let mut p = Polar::new(g.clone()).warm_start(warm);
+            for w in &path {
+                p.distribute(w).expect("an answer");
+                work[slot] += p.lp_mut().work();
+            }
+        }
+        assert!(
+            work[0] < work[1],
+            "J = {j}, K = {k}: warm {} cold {}",
+            work[0],
+            work[1]
+        );
+    }
+}

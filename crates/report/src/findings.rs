@@ -495,17 +495,23 @@ fn warm_against_cold(study: &Study) -> String {
                 .collect();
             let _ = writeln!(
                 o,
-                ", and from l = {l} on it is cold's ({}). On a large grasp a warm walk runs a ratio \
-                 test over every column per pivot, and far from the last vertex it loses to the \
-                 cold primal simplex; the method keeps the mean columns visited by warm and by cold \
-                 solves and starts warm only while warm is the cheaper (`Polar::warm_start`), so \
-                 there its cost is the cold start's. Its slope over the whole series is the steeper \
-                 because its gain is at small l.",
+                ", and from l = {l} on it saves less than a tenth ({}). On a large grasp the \
+                 method keeps the mean columns visited by warm and by cold solves and starts warm \
+                 only while warm is the cheaper (`Polar::warm_start`), so there its cost is at \
+                 most the cold start's.",
                 tail.join(", ")
             );
         }
         None => {
-            let _ = writeln!(o, " and {:.2} at l = {}.", last.1, last.0);
+            let _ = writeln!(
+                o,
+                " and {:.2} at l = {}. On grasps of 2048 columns or more the warm start is the \
+                 primal simplex from the last optimum's basis (its columns of negative multiplier \
+                 swapped for artificial ones), which prices the basic columns' neighbours on their \
+                 rings first and then one segment of the columns per pivot, where a warm walk would \
+                 run a ratio test over every column.",
+                last.1, last.0
+            );
         }
     }
     o

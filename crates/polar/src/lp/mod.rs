@@ -29,12 +29,15 @@
 //!   per grasp ([`PolarLp::prepare_starts`]) and start at the one with the best objective, a few
 //!   pivots from the optimum (without them, [`PolarLp::reset`] then phase 1 from `u = 0`);
 //! - large grasps run the primal simplex on the 1-norm LP from an artificial basis
-//!   (`PolarLp::primal_cold`, private), which prices one cache-sized segment of `W` per pivot
+//!   (`PolarLp::primal`, private), which prices one cache-sized segment of `W` per pivot
 //!   instead of a ratio test over all of it, and hand its optimal basis to the walk above.
 //!
 //! **Warm start**: `Q*` depends on the grasp only, so the last point `u` and its set `A` stay
 //! feasible for every new `c`; along a trajectory the next solve starts there and usually needs no
-//! pass over the columns at all (one 6x6 triangular solve shows that `A` is still optimal).
+//! pass over the columns at all (one 6x6 triangular solve shows that `A` is still optimal). On
+//! large grasps the walk's ratio test over every column per pivot costs more than the primal
+//! simplex's pricing of one segment, so there the warm start is the primal simplex from the last
+//! optimum's basis, its columns of negative multiplier swapped for artificial ones.
 //!
 //! **Anti-cycling**: ties in the ratio test go to the largest `w_j^T d` (the numerically safest
 //! pivot); after [`Settings::bland_after`] consecutive degenerate moves (zero step), both choices
@@ -216,8 +219,9 @@ fn ratio_pass(
     tmax
 }
 
-/// From this many columns on, cold solves start with `PolarLp::primal_cold`; below it a walk
-/// from a saved start vertex (or from `u = 0`) is faster (measured on the bench family: the
+/// From this many columns on, solves run `PolarLp::primal` (cold, or warm from the last
+/// basis); below it a walk from a saved start vertex (or from `u = 0`, or the last optimum) is
+/// faster (measured on the bench family: the
 /// phase-1 walk and the primal simplex cross between 1 000 and 4 000 columns).
 pub const PRIMAL_COLD_MIN: usize = 2048;
 
@@ -275,7 +279,7 @@ pub struct PolarLp {
     /// compared by).
     work: u64,
     fallbacks: u64,
-    /// Whether the last [`PolarLp::primal_cold`] ended phase 1 with the artificials carrying `c`.
+    /// Whether the last cold [`PolarLp::primal`] ended phase 1 with the artificials carrying `c`.
     phase1_infeasible: bool,
     /// Vertices of `Q*` computed once per grasp ([`PolarLp::prepare_starts`]); a cold solve
     /// starts at the one with the best objective.
@@ -498,11 +502,19 @@ impl PolarLp {
         if self.k == 0 && cnorm > 0.0 && !self.starts.is_empty() {
             self.load_start(&c);
         }
-        if self.k == 0 && cnorm > 0.0 && self.len() >= PRIMAL_COLD_MIN {
-            // Cold on a large grasp: the primal simplex on the 1-norm LP prices a cache-sized
-            // segment of W per pivot instead of running a ratio test over all of it; it hands
-            // over to the walk below only on rank-deficient or doubtful cases.
-            if let Some(outcome) = self.primal_cold(&c)? {
+        let vertex = self.k == 6 && self.binv_valid;
+        if (self.k == 0 || vertex) && cnorm > 0.0 && self.len() >= PRIMAL_COLD_MIN {
+            // A large grasp: the primal simplex on the 1-norm LP, from the last optimum's basis
+            // if there is one, prices a cache-sized segment of W per pivot instead of running a
+            // ratio test over all of it; a warm start that cannot finish starts over cold, and
+            // only rank-deficient or doubtful cases hand over to the walk below.
+            if vertex {
+                if let Some(outcome) = self.primal(&c, true)? {
+                    return Ok(outcome);
+                }
+                self.reset();
+            }
+            if let Some(outcome) = self.primal(&c, false)? {
                 return Ok(outcome);
             }
             self.fallbacks += 1;
@@ -818,7 +830,7 @@ impl PolarLp {
         let c: V6 = std::array::from_fn(|i| c_unscaled[i] * self.scale[i]);
         self.repairs += 1;
         self.reset();
-        let outcome = self.primal_cold(&c)?;
+        let outcome = self.primal(&c, false)?;
         Ok(match outcome {
             Some(Outcome::Optimal) if self.violation() <= self.violation_tolerance() => {
                 Some(Outcome::Optimal)

@@ -1,6 +1,6 @@
 //! The second solver of LP (24)'s pair: the two-phase primal simplex on the 1-norm LP
-//! `min 1^T lambda, W lambda = c, lambda >= 0` (the dual of (24)), the cold start of large grasps
-//! (from [`super::PRIMAL_COLD_MIN`] columns). Its optimal basis is a vertex of `Q*`, handed to
+//! `min 1^T lambda, W lambda = c, lambda >= 0` (the dual of (24)), the solve of large grasps
+//! (from [`super::PRIMAL_COLD_MIN`] columns), cold or from the last optimum's basis. Its optimal basis is a vertex of `Q*`, handed to
 //! the active-set walk of `mod.rs` as its state.
 //!
 //! A pivot: the simplex multipliers `v = B^-T c_B`; pricing ([`Pricing`]: the candidates of the
@@ -11,7 +11,7 @@
 
 use super::{LpError, Outcome, PolarLp, REFACTOR_EVERY, V6, dot, norm};
 
-/// Basis index of the first artificial column of [`PolarLp::primal_cold`].
+/// Basis index of the first artificial column of [`PolarLp::primal`].
 const ARTIFICIAL: usize = usize::MAX - 8;
 
 /// Candidates kept per pricing pass (multiple pricing).
@@ -20,6 +20,9 @@ const CANDIDATES: usize = 16;
 /// Columns per pricing segment: about 192 KiB of `W`, measured best of 2048..16384 at
 /// `ml = 10^5`.
 const SEGMENT: usize = 4096;
+
+/// How far (in column index) from a basic column [`Pricing::local`] looks.
+const NEIGHBOURS: usize = 32;
 
 /// Reduced costs (relative to the costs 1) below this are zero.
 const RC_TOL: f64 = 1e-9;
@@ -65,6 +68,34 @@ impl Pricing {
         self.clean = 0;
     }
 
+    /// The best improving column among the neighbours of the basic columns (indices within
+    /// [`NEIGHBOURS`] of one): the primitive wrenches of a contact are stored ring by ring,
+    /// so these are the basic edges' neighbours on their rings, where the optimum moves first
+    /// when the wrench changes a little. Pricing them costs a few hundred columns where a
+    /// segment costs [`SEGMENT`].
+    fn local(
+        &mut self,
+        lp: &mut PolarLp,
+        v: &V6,
+        threshold: f64,
+        basis: &[usize; 6],
+    ) -> Option<(usize, f64)> {
+        let n = lp.len();
+        let mut best: Option<(usize, f64)> = None;
+        for &b in basis.iter().filter(|&&b| b < n) {
+            let (lo, hi) = (b.saturating_sub(NEIGHBOURS), (b + NEIGHBOURS + 1).min(n));
+            price_pass(&lp.rows, v, &mut lp.steps, lo..hi);
+            lp.work += (hi - lo) as u64;
+            for j in lo..hi {
+                let price = lp.steps[j];
+                if price > threshold && best.is_none_or(|(_, e)| price > e) && !basis.contains(&j) {
+                    best = Some((j, price));
+                }
+            }
+        }
+        best
+    }
+
     /// The entering column and its price `w_j^T v` (above `threshold`, not in `basis`), or
     /// `None` when a sweep of every segment finds none (optimal for this phase). Bland's rule
     /// takes the lowest-index improving column instead of the best.
@@ -86,6 +117,9 @@ impl Pricing {
             }
         }
         let n = lp.len();
+        if entering.is_none() && !bland {
+            entering = self.local(lp, v, threshold, basis);
+        }
         while entering.is_none() && self.clean < self.segments {
             let lo = self.segment * self.seg_len;
             let hi = (lo + self.seg_len).min(n);
@@ -171,21 +205,23 @@ fn leaving(alpha: &V6, lam: &V6, basis: &[usize; 6], bland: bool) -> Option<(usi
 }
 
 impl PolarLp {
-    /// A column of the basis of [`PolarLp::primal_cold`]: a real column, or artificial `i`
-    /// (`sign * e_i`).
-    fn basis_column(&self, idx: usize, signs: &V6) -> V6 {
+    /// A column of the basis of [`PolarLp::primal`]: a real column, or artificial `i`
+    /// (`artificial[i]`).
+    fn basis_column(&self, idx: usize, artificial: &[V6; 6]) -> V6 {
         if idx >= ARTIFICIAL {
-            let i = idx - ARTIFICIAL;
-            let mut e = [0.0; 6];
-            e[i] = signs[i];
-            e
+            artificial[idx - ARTIFICIAL]
         } else {
             self.column(idx)
         }
     }
 
-    /// Cold start by the two-phase primal simplex on the 1-norm LP `min 1^T lambda, W lambda = c,
-    /// lambda >= 0` (the dual of (24)), from the basis of six artificial columns `sign(c_i) e_i`.
+    /// The primal simplex on the 1-norm LP `min 1^T lambda, W lambda = c, lambda >= 0` (the dual
+    /// of (24)), the solve of large grasps: cold from the basis of six artificial columns
+    /// `sign(c_i) e_i`, or warm from the last optimum's basis (`warm`, which needs one: `k = 6`
+    /// with `B^-1` known). Warm, the basic columns whose `lambda = B^-1 c` is negative are
+    /// replaced by artificial ones, their negatives, which carry `-lambda_i > 0`: the basis is
+    /// feasible at once, phase 1 drives out only those, and along a trajectory few pivots
+    /// remain, each pricing one segment rather than running a ratio test over every column.
     ///
     /// Each pivot prices one segment of the columns in a vectorized pass of `w_j^T v` (no
     /// division) and keeps the [`CANDIDATES`] best reduced costs; minor pivots re-price only
@@ -193,24 +229,44 @@ impl PolarLp {
     /// ratio test runs over the six basic variables. At the optimum the basis is a vertex `u = B^-T 1` of `Q*` with
     /// `lambda >= 0`, the state the warm start continues from.
     ///
-    /// Returns `None` (and the caller walks from `u = 0` instead) when an artificial column cannot
-    /// leave the basis (`W` of rank below 6) or the numbers look doubtful.
-    pub(super) fn primal_cold(&mut self, c: &V6) -> Result<Option<Outcome>, LpError> {
+    /// Returns `None` (and the caller starts over cold, or walks from `u = 0`) when an artificial
+    /// column cannot leave the basis (`W` of rank below 6) or the numbers look doubtful.
+    pub(super) fn primal(&mut self, c: &V6, warm: bool) -> Result<Option<Outcome>, LpError> {
         let n = self.len();
-        let signs: V6 = c.map(|x| if x < 0.0 { -1.0 } else { 1.0 });
         let mut basis = [0usize; 6];
         let mut lam = [0.0; 6];
-        for i in 0..6 {
-            basis[i] = ARTIFICIAL + i;
-            lam[i] = c[i].abs();
-            self.binv[i] = [0.0; 6];
-            self.binv[i][i] = signs[i];
+        let mut artificial = [[0.0; 6]; 6];
+        let mut updates = 0u32;
+        if warm {
+            basis = self.active;
+            updates = self.updates;
+            lam = std::array::from_fn(|i| dot(&self.binv[i], c));
+            for i in 0..6 {
+                if lam[i] < 0.0 {
+                    artificial[i] = self.column(basis[i]).map(|x| -x);
+                    basis[i] = ARTIFICIAL + i;
+                    lam[i] = -lam[i];
+                    self.binv[i] = self.binv[i].map(|x| -x);
+                }
+            }
+        } else {
+            for i in 0..6 {
+                let sign = if c[i] < 0.0 { -1.0 } else { 1.0 };
+                basis[i] = ARTIFICIAL + i;
+                lam[i] = c[i].abs();
+                artificial[i][i] = sign;
+                self.binv[i] = [0.0; 6];
+                self.binv[i][i] = sign;
+            }
         }
         let cabs: f64 = c.iter().map(|x| x.abs()).sum();
         self.phase1_infeasible = false;
-        let mut phase = 1;
+        let mut phase = if basis.iter().any(|&b| b >= ARTIFICIAL) {
+            1
+        } else {
+            2
+        };
         let mut degenerate = 0u32;
-        let mut updates = 0u32;
         let mut pricing = Pricing::new(n);
         self.steps.resize(n, 0.0);
         loop {
@@ -256,7 +312,8 @@ impl PolarLp {
                     .map(|i| lam[i])
                     .sum();
                 if art > 1e-9 * cabs {
-                    self.phase1_infeasible = true;
+                    // Cold, the 1-norm LP is infeasible; warm, the cold start decides it.
+                    self.phase1_infeasible = !warm;
                     return Ok(None);
                 }
                 if !self.drive_out_artificials(&mut basis, &mut lam) {
@@ -283,11 +340,18 @@ impl PolarLp {
             self.pivots += 1;
             updates += 1;
             if updates >= REFACTOR_EVERY {
-                let b = nalgebra::Matrix6::from_fn(|r, i| self.basis_column(basis[i], &signs)[r]);
+                let b =
+                    nalgebra::Matrix6::from_fn(|r, i| self.basis_column(basis[i], &artificial)[r]);
                 let inv = b.try_inverse().ok_or(LpError::Dependent)?;
                 self.binv = std::array::from_fn(|i| std::array::from_fn(|r| inv[(i, r)]));
                 lam = std::array::from_fn(|i| dot(&self.binv[i], c));
                 updates = 0;
+            }
+            if phase == 1 && basis.iter().all(|&b| b < ARTIFICIAL) {
+                // Every artificial has left: phase 1's objective is 0, its optimum, with no
+                // sweep of the columns to prove it.
+                phase = 2;
+                pricing.restart();
             }
         }
         // Optimal: the basis is a vertex of Q*.
