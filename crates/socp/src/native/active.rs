@@ -824,6 +824,7 @@ fn solve_in_place(
     n: usize,
     scale: f64,
 ) -> bool {
+    let mut inverse = [0.0; MAX_UNKNOWNS];
     for k in 0..n {
         let mut p = k;
         let mut best = m[k][k].abs();
@@ -838,27 +839,34 @@ fn solve_in_place(
             return false;
         }
         if p != k {
-            m.swap(p, k);
+            // Only the columns still to be eliminated (the rest is not read again).
+            let (upper, lower) = m.split_at_mut(p);
+            upper[k][k..n].swap_with_slice(&mut lower[0][k..n]);
             b.swap(p, k);
         }
         let inv = 1.0 / m[k][k];
-        let pivot_row = m[k];
-        for r in k + 1..n {
-            let f = m[r][k] * inv;
+        inverse[k] = inv;
+        let (done, rest) = m.split_at_mut(k + 1);
+        let pivot_row = &done[k][..n];
+        let bk = b[k];
+        for (row, br) in rest[..n - k - 1].iter_mut().zip(&mut b[k + 1..n]) {
+            let f = row[k] * inv;
             if f != 0.0 {
-                for j in k + 1..n {
-                    m[r][j] -= f * pivot_row[j];
+                for (x, p) in row[k + 1..n].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= f * p;
                 }
-                b[r] -= f * b[k];
+                *br -= f * bk;
             }
         }
     }
+    // Back substitution by columns, with the pivots' inverses: each unknown, once known, is
+    // taken out of the rows above it (no serial chain of divisions and subtractions).
     for k in (0..n).rev() {
-        let mut v = b[k];
-        for j in k + 1..n {
-            v -= m[k][j] * b[j];
+        let x = b[k] * inverse[k];
+        b[k] = x;
+        for (br, row) in b[..k].iter_mut().zip(m.iter()) {
+            *br -= row[k] * x;
         }
-        b[k] = v / m[k][k];
     }
     true
 }
