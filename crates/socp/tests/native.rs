@@ -229,12 +229,30 @@ fn many_contacts_are_solved_on_a_working_set() {
 /// ring, soft fingers on a ring): the optimality conditions have no unique solution (`y` moves
 /// along an edge of optima), which the least-norm Newton step handles; native then answers,
 /// certified, what clarabel answers.
+/// The last four: two antipodal soft-elliptic fingers of `mu` near 0.005, where a full
+/// interior-point step near the optimum made the balanced forces unbalanced again (a Newton
+/// direction inaccurate in the ill-conditioned Schur complement) and the iterate then stuck at a
+/// cone's boundary; a step may no longer unbalance balanced forces.
 #[test]
 fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
-    for (seed, wrench) in [(7824, 2), (10424, 2), (17664, 2), (29464, 2), (27609, 0)] {
+    for (seed, wrench) in [
+        (7824, 2),
+        (10424, 2),
+        (17664, 2),
+        (29464, 2),
+        (27609, 0),
+        (72544, 0),
+        (1031869, 0),
+        (1068449, 1),
+        (1074239, 0),
+    ] {
         let case = sfc_scenarios::hard::case(seed).expect("the case");
         let w = case.wrenches[wrench];
         let mut native = Native::new(case.contacts.clone());
+        // The case's wrenches in order up to this one, as the soak solves them.
+        for earlier in &case.wrenches[..wrench] {
+            let _ = native.distribute(earlier);
+        }
         let a = native
             .distribute(&w)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));

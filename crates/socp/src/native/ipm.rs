@@ -198,10 +198,15 @@ pub(crate) fn iterate(
         }
     }
     let (mut alpha, mut dx) = (0.0, [0.0; 6]);
+    let mut was_balanced = false;
     for it in 0..MAX_ITER {
         // The last step, then residuals, scaling, the Newton matrix and right-hand sides. A step
         // whose point rounds onto a cone's boundary is shortened (back along the same direction)
-        // until every block's scaling exists.
+        // until every block's scaling exists, and so is one that unbalances forces that were
+        // balanced to FEAS_TOL: near a degenerate optimum the Schur complement is so ill
+        // conditioned that a full step's direction can be wrong by more than the residual left,
+        // and the iterate then stalled at a cone's boundary (two antipodal fingers of mu = 0.008,
+        // hard case 72544).
         let mut f = First::default();
         let mut taken = 0.0;
         for _ in 0..BACKTRACKS {
@@ -211,13 +216,16 @@ pub(crate) fn iterate(
             }
             each_block!(blocks, b => b.first(alpha - taken, y, &mut f));
             taken = alpha;
-            if f.interior {
+            let r: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
+            let balanced = norm(&metric.wrench(&r)) <= FEAS_TOL * (goal.wrench + f.terms);
+            if f.interior && (balanced || !was_balanced) {
                 break;
             }
             alpha *= 0.5;
         }
         let x = *y;
         let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
+        was_balanced = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
         let cx = dot6(c, &x);
         let mu = f.sz / nu;
 
