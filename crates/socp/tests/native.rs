@@ -276,8 +276,9 @@ fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
 
 /// Hard cases whose polar set is unbounded along directions the objective does not see: the
 /// interior point's iterate drifted out along them, so that its point at the limit was too long
-/// for its loads' round-off (the first seven) or it broke down before the limit (the last two).
-/// The bounded problem's point proves them; clarabel's own certificate agrees.
+/// for its loads' round-off (the first seven) or it broke down before the limit (the next two).
+/// The bounded problem's point proves them; clarabel's own certificate agrees. The last broke
+/// down with no point to offer: the ray of the circumscribed cones proves it.
 #[test]
 fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
     let drifting = [
@@ -290,6 +291,7 @@ fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
         (94546, 0),
         (31615, 0),
         (57486, 2),
+        (1019101, 1),
     ];
     for (seed, wrench) in drifting {
         let case = sfc_scenarios::hard::case(seed).expect("the case");

@@ -615,14 +615,14 @@ impl Native {
     /// Looks for the certificate of "cannot be balanced" and keeps it if the core accepts it
     /// ([`sfc_core::exact_certificate`]): first `y` if given (the interior point's point at the
     /// limit), back in the original units (`u = D x` has the loads of `y`, and `-w_ext^T u =
-    /// scale c^T y`) and scaled onto the exact polar set; then the point of the bounded problem
+    /// scale c^T y`) and scaled onto the exact polar set, else (given or not) the core's own
+    /// evidence, the ray of the circumscribed cones; then the point of the bounded problem
     /// ([`Native::bounded_point`]) in boxes grown by what each one's optimum lacks of the limit,
     /// until the objective stops growing with the box (the polar set is bounded in the
     /// objective's direction: the wrench can be balanced).
     fn prove(&mut self, w_ext: &Wrench, y: Option<&V6>, c: &V6, goal: &ipm::Goal) -> bool {
-        self.certificate = y.and_then(|y| {
-            sfc_core::exact_certificate(&self.contacts, w_ext, &[self.original_units(y)])
-        });
+        let hints: Vec<Wrench> = y.map(|y| self.original_units(y)).into_iter().collect();
+        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &hints);
         let (mut size, mut last) = (BOX_START, 0.0);
         for _ in 0..BOX_TRIES {
             if self.certificate.is_some() {
