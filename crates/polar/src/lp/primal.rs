@@ -73,13 +73,7 @@ impl Pricing {
     /// so these are the basic edges' neighbours on their rings, where the optimum moves first
     /// when the wrench changes a little. Pricing them costs a few hundred columns where a
     /// segment costs [`SEGMENT`].
-    fn local(
-        &mut self,
-        lp: &mut PolarLp,
-        v: &V6,
-        threshold: f64,
-        basis: &[usize; 6],
-    ) -> Option<(usize, f64)> {
+    fn local(lp: &mut PolarLp, v: &V6, threshold: f64, basis: &[usize; 6]) -> Option<(usize, f64)> {
         let n = lp.len();
         let mut best: Option<(usize, f64)> = None;
         for &b in basis.iter().filter(|&&b| b < n) {
@@ -118,7 +112,7 @@ impl Pricing {
         }
         let n = lp.len();
         if entering.is_none() && !bland {
-            entering = self.local(lp, v, threshold, basis);
+            entering = Self::local(lp, v, threshold, basis);
         }
         while entering.is_none() && self.clean < self.segments {
             let lo = self.segment * self.seg_len;

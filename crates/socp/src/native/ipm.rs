@@ -198,7 +198,8 @@ pub(crate) fn iterate(
         }
     }
     let (mut alpha, mut dx) = (0.0, [0.0; 6]);
-    let mut was_balanced = false;
+    // Whether the last iterate's forces balanced c to FEAS_TOL.
+    let mut feasible = false;
     for it in 0..MAX_ITER {
         // The last step, then residuals, scaling, the Newton matrix and right-hand sides. A step
         // whose point rounds onto a cone's boundary is shortened (back along the same direction)
@@ -209,6 +210,8 @@ pub(crate) fn iterate(
         // hard case 72544).
         let mut f = First::default();
         let mut taken = 0.0;
+        let mut rx = [0.0; 6];
+        let was_feasible = feasible;
         for _ in 0..BACKTRACKS {
             f = First::default();
             for i in 0..6 {
@@ -216,16 +219,14 @@ pub(crate) fn iterate(
             }
             each_block!(blocks, b => b.first(alpha - taken, y, &mut f));
             taken = alpha;
-            let r: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
-            let balanced = norm(&metric.wrench(&r)) <= FEAS_TOL * (goal.wrench + f.terms);
-            if f.interior && (balanced || !was_balanced) {
+            rx = std::array::from_fn(|i| f.atz[i] - c[i]);
+            feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
+            if f.interior && (feasible || !was_feasible) {
                 break;
             }
             alpha *= 0.5;
         }
         let x = *y;
-        let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
-        was_balanced = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
         let cx = dot6(c, &x);
         let mu = f.sz / nu;
 
@@ -234,7 +235,6 @@ pub(crate) fn iterate(
         // objective bounds s from below. The largest load costs a pass, so it is measured only
         // when a certificate is in reach.
         let upper = f.ez;
-        let feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
         if cx >= goal.limit || (feasible && upper - cx <= GAP_TOL * upper) {
             let mut worst = f64::NEG_INFINITY;
             each_block!(blocks, b => worst = worst.max(b.load(&x)));

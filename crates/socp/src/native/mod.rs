@@ -621,8 +621,8 @@ impl Native {
     /// until the objective stops growing with the box (the polar set is bounded in the
     /// objective's direction: the wrench can be balanced).
     fn prove(&mut self, w_ext: &Wrench, y: Option<&V6>, c: &V6, goal: &ipm::Goal) -> bool {
-        let hints: Vec<Wrench> = y.map(|y| self.original_units(y)).into_iter().collect();
-        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &hints);
+        let hint = y.map(|y| self.original_units(y));
+        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, hint.as_slice());
         let (mut size, mut last) = (BOX_START, 0.0);
         for _ in 0..BOX_TRIES {
             if self.certificate.is_some() {
