@@ -229,10 +229,14 @@ fn many_contacts_are_solved_on_a_working_set() {
 /// ring, soft fingers on a ring): the optimality conditions have no unique solution (`y` moves
 /// along an edge of optima), which the least-norm Newton step handles; native then answers,
 /// certified, what clarabel answers.
-/// The last four: two antipodal soft-elliptic fingers of `mu` near 0.005, where a full
+/// The next four: two antipodal soft-elliptic fingers of `mu` near 0.005, where a full
 /// interior-point step near the optimum made the balanced forces unbalanced again (a Newton
 /// direction inaccurate in the ill-conditioned Schur complement) and the iterate then stuck at a
-/// cone's boundary; a step may no longer unbalance balanced forces.
+/// cone's boundary; a step may no longer unbalance balanced forces. The last (`mu = 0.003`,
+/// spin friction 49 mm on a grasp of 1.2 mm, `s = 1.4e8` for a pure moment): the normal
+/// equations' matrix had eigenvalues below its round-off, and the forces' steps, formed as
+/// differences of terms `1e8` times larger, unbalanced them; the Newton system is now solved as
+/// the least-squares problem it is (`lsq.rs`).
 #[test]
 fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
     for (seed, wrench) in [
@@ -245,6 +249,7 @@ fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
         (1031869, 0),
         (1068449, 1),
         (1074239, 0),
+        (76374, 0),
     ] {
         let case = sfc_scenarios::hard::case(seed).expect("the case");
         let w = case.wrenches[wrench];
@@ -277,8 +282,11 @@ fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
 /// Hard cases whose polar set is unbounded along directions the objective does not see: the
 /// interior point's iterate drifted out along them, so that its point at the limit was too long
 /// for its loads' round-off (the first seven) or it broke down before the limit (the next two).
-/// The bounded problem's point proves them; clarabel's own certificate agrees. The last broke
-/// down with no point to offer: the ray of the circumscribed cones proves it.
+/// The bounded problem's point proves them; clarabel's own certificate agrees. The next broke
+/// down with no point to offer: the ray of the circumscribed cones proves it. The last (nine
+/// coplanar contacts of spin friction down to 0.0025 mm on a grasp of 4000 mm) broke down at a
+/// cone's boundary while it climbed, until the Newton system was solved as a least-squares
+/// problem.
 #[test]
 fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
     let drifting = [
@@ -292,6 +300,7 @@ fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
         (31615, 0),
         (57486, 2),
         (1019101, 1),
+        (34966, 1),
     ];
     for (seed, wrench) in drifting {
         let case = sfc_scenarios::hard::case(seed).expect("the case");

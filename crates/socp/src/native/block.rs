@@ -1,15 +1,15 @@
 //! One block `s = e - A u` in `Q^N` and what an iteration does to it, in three passes.
 //!
-//! The Newton system (see `ipm.rs`) is solved through its 6 x 6 Schur complement
-//! `H = sum A^T V^-1 A`, `V = W^2`, so every block-sized quantity is either gathered into a
-//! 6-vector during a pass or computed from `dx` after the 6 x 6 solve: a block's
-//! `dz = V^-1 (A dx - r)` for the second row's right-hand side `r`, and the Schur right-hand side
-//! `A^T V^-1 r` is summed in the pass that knows `r`. With the scaling's
-//! `V^-1 = beta^-2 (2 (J w)(J w)^T - J)`, a block's share of `H` is
-//! `beta^-2 (2 p p^T - A^T J A)`, `p = A^T J w`, and `A^T J A` is fixed per grasp.
+//! The Newton system (see `ipm.rs`) is solved as the least-squares problem `B dx = b` in six
+//! unknowns (`lsq.rs`), `B = W^-1 A` every block's rows scaled by its Nesterov-Todd scaling: so
+//! the first pass writes each block's rows of `B`, and the parts of `b` it knows, into [`Rows`];
+//! the rest is computed from `dx` after the solve: a block's `dz = V^-1 (A dx - r)` (`V = W^2`)
+//! for the second row's right-hand side `r`. The rows and `b` are written in the eigenbasis of
+//! `W` ([`Scaling::spectrum`]), where each entry is computed to its own relative accuracy.
 
 use super::V6;
 use super::cone::{Scaling, dot, jordan, max_step, tail};
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// The identity `e = (1, 0, .., 0)` of `Q^N`.
 pub(crate) const fn unit<const N: usize>() -> [f64; N] {
@@ -36,37 +36,55 @@ fn times<const N: usize>(rows: &[V6; N], x: &V6) -> [f64; N] {
     })
 }
 
-/// The packed lower triangle of a symmetric 6 x 6 matrix, row by row.
-pub(crate) type Packed = [f64; 21];
-
-/// `(i, j)` of packed entry `k` (`j <= i`).
-pub(crate) const PACKED: [(usize, usize); 21] = {
-    let mut out = [(0, 0); 21];
-    let (mut i, mut k) = (0, 0);
-    while i < 6 {
-        let mut j = 0;
-        while j <= i {
-            out[k] = (i, j);
-            k += 1;
-            j += 1;
+/// Unit tail vectors that complete the unit tail vector `hat` (entries `1..N`) to an orthonormal
+/// basis of the tail: for `N = 3` the one perpendicular vector, for `N = 4` two (the branchless
+/// basis of Duff et al., "Building an orthonormal basis, revisited", JCGT 2017). Unused entries
+/// are zero.
+#[inline(always)]
+fn complement<const N: usize>(hat: &[f64; N]) -> [[f64; N]; 2] {
+    let mut out = [[0.0; N]; 2];
+    match N {
+        3 => {
+            out[0][1] = -hat[2];
+            out[0][2] = hat[1];
         }
-        i += 1;
-    }
-    out
-};
-
-/// `A_t^T A_t` of the tail rows `a_1 .. a_{N-1}`, packed.
-fn tail_gram<const N: usize>(a: &[V6; N]) -> Packed {
-    let mut out = [0.0; 21];
-    for (k, &(i, j)) in PACKED.iter().enumerate() {
-        for row in &a[1..] {
-            out[k] += row[i] * row[j];
+        4 => {
+            let (x, y, z) = (hat[1], hat[2], hat[3]);
+            let sign = 1.0_f64.copysign(z);
+            let a = -1.0 / (sign + z);
+            let b = x * y * a;
+            (out[0][1], out[0][2], out[0][3]) = (1.0 + sign * x * x * a, sign * b, -sign * x);
+            (out[1][1], out[1][2], out[1][3]) = (b, sign + y * y * a, -y);
         }
+        _ => {}
     }
     out
 }
 
-/// What the first pass gathers: residuals, the Newton matrix, and the right-hand sides.
+/// The rows of the Newton system's least-squares form, every block's in turn, and the parts of
+/// its right-hand sides, in the same order: the scaled point `lambda`, `W^-1 r_z`, `lambda \ e`
+/// (the first pass) and Mehrotra's second-order term (the predictor's pass).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Rows {
+    pub(crate) a: Vec<V6>,
+    pub(crate) lambda: Vec<f64>,
+    pub(crate) wrz: Vec<f64>,
+    pub(crate) ql: Vec<f64>,
+    pub(crate) pc: Vec<f64>,
+}
+
+impl Rows {
+    /// Empties every part (the first pass writes them afresh).
+    pub(crate) fn clear(&mut self) {
+        self.a.clear();
+        self.lambda.clear();
+        self.wrz.clear();
+        self.ql.clear();
+        self.pc.clear();
+    }
+}
+
+/// What the first pass gathers besides the rows: residuals and sums.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct First {
     /// `A^T z` (the forces' wrench, scaled rows).
@@ -79,13 +97,6 @@ pub(crate) struct First {
     pub(crate) ez: f64,
     /// `s^T z`.
     pub(crate) sz: f64,
-    /// `H = sum A^T V^-1 A`, packed.
-    pub(crate) h: Packed,
-    /// `sum A^T V^-1 r_z` and `sum A^T W^-1 (lambda \ e)`: the predictor's and the corrector's
-    /// Schur right-hand sides are combinations of these, of `A^T z` (`= A^T V^-1 s`) and of
-    /// [`Second::pc`].
-    pub(crate) rz: V6,
-    pub(crate) ql: V6,
     /// Whether every block's scaling exists (both points interior).
     pub(crate) interior: bool,
 }
@@ -97,9 +108,6 @@ impl Default for First {
             terms: 0.0,
             ez: 0.0,
             sz: 0.0,
-            h: [0.0; 21],
-            rz: [0.0; 6],
-            ql: [0.0; 6],
             interior: true,
         }
     }
@@ -113,8 +121,6 @@ pub(crate) struct Second {
     /// `(s^T z + a lin + a^2 quad) / nu`.
     pub(crate) lin: f64,
     pub(crate) quad: f64,
-    /// `sum A^T W^-1 pc`, `pc = lambda \ ((W^-1 ds_a) o (W dz_a))`.
-    pub(crate) pc: V6,
 }
 
 impl Default for Second {
@@ -123,26 +129,20 @@ impl Default for Second {
             alpha: f64::INFINITY,
             lin: 0.0,
             quad: 0.0,
-            pc: [0.0; 6],
         }
     }
 }
 
-/// What the corrector's pass gathers: its step and `A^T dz` (the first row's residual).
+/// What the corrector's pass gathers: its step.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Third {
     pub(crate) alpha: f64,
-    pub(crate) atdz: V6,
-    /// `sum_blocks |A_b^T dz_b|_1`.
-    pub(crate) atdz_terms: f64,
 }
 
 impl Default for Third {
     fn default() -> Self {
         Third {
             alpha: f64::INFINITY,
-            atdz: [0.0; 6],
-            atdz_terms: 0.0,
         }
     }
 }
@@ -160,13 +160,13 @@ pub(crate) struct Corrector {
 pub(crate) struct Block<const N: usize> {
     /// The block's rows (scaled, in the iteration's coordinates: see `Metric`).
     a: [V6; N],
-    /// `A_t^T A_t` of the tail rows, packed.
-    tail_gram: Packed,
     /// The length of the normal row before the change of coordinates.
     rho: f64,
     s: [f64; N],
     z: [f64; N],
     sc: Scaling<N>,
+    /// The unit tail vectors orthogonal to the scaling's `w_hat` (`N - 2` of them).
+    perp: [[f64; N]; 2],
     /// `r_z = A x + s - e` (zero but for round-off: `x` is kept primal feasible).
     rz: [f64; N],
     /// `lambda \ e`.
@@ -181,11 +181,11 @@ impl<const N: usize> Block<N> {
     pub(crate) fn new(a: [V6; N]) -> Self {
         Block {
             a,
-            tail_gram: tail_gram(&a),
             rho: a[0].iter().map(|v| v * v).sum::<f64>().sqrt(),
             s: unit(),
             z: unit(),
             sc: Scaling::identity(),
+            perp: [[0.0; N]; 2],
             rz: [0.0; N],
             ql: [0.0; N],
             pc: [0.0; N],
@@ -202,7 +202,6 @@ impl<const N: usize> Block<N> {
     /// Replaces the rows (after a change of coordinates of `u`-space).
     pub(crate) fn set_rows(&mut self, a: [V6; N]) {
         self.a = a;
-        self.tail_gram = tail_gram(&a);
     }
 
     /// The start's first half: `s = e`, `z = A c`, the least-norm forces balancing `c` (the
@@ -243,68 +242,55 @@ impl<const N: usize> Block<N> {
         ax[0] + tail(&ax)
     }
 
-    /// `h += A^T V^-1 A` in the spectral form of `V^-1` ([`Scaling::spectrum`]): with
-    /// `t = A_t^T w_hat` and `q_+- = (a_0 -+ t) / sqrt 2`,
-    /// `beta^-2 ((w_0 + r)^2 q_+ q_+^T + (w_0 + r)^-2 q_- q_-^T + A_t^T A_t - t t^T)`, a sum of
-    /// positive semidefinite terms each computed to its own relative accuracy. (The shorter
-    /// `beta^-2 (2 p p^T - A^T J A)` cancels its large terms, and near the optimum the sum came
-    /// out indefinite: a ring of four fingers with `mu = 1e-3`, hard case 269.)
+    /// Writes the block's rows of `B = W^-1 A` in an orthonormal eigenbasis of `W`
+    /// ([`Scaling::spectrum`]): with `t = A_t^T w_hat`, `beta^-1 (w_0 + r) (a_0 - t) / sqrt 2` and
+    /// `beta^-1 (w_0 + r)^-1 (a_0 + t) / sqrt 2`, then (`N >= 3`) `beta^-1 A_t^T p` for the unit
+    /// tail vectors `p` orthogonal to `w_hat` ([`complement`]). Their Gram matrix is the block's
+    /// share of `A^T V^-1 A`, each row computed to its own relative accuracy (`W`'s eigenvalues
+    /// span the inverse of the slack's distance to the boundary).
     #[inline(always)]
-    fn add_hessian(&self, h: &mut Packed) {
-        let ib2 = self.sc.inv_beta2();
+    fn push_rows(&self, out: &mut Vec<V6>) {
+        let ib = self.sc.inv_beta();
         let a0 = &self.a[0];
         if N == 1 {
-            let v: V6 = std::array::from_fn(|c| ib2 * a0[c]);
-            let mut k = 0;
-            for i in 0..6 {
-                for j in 0..=i {
-                    h[k + j] += v[i] * a0[j];
-                }
-                k += i + 1;
-            }
+            out.push(a0.map(|v| ib * v));
             return;
         }
         let (hat, big) = self.sc.spectrum();
+        let sq = big.sqrt();
         let mut t = [0.0; 6];
         add_transpose(&self.a, &hat, &mut t);
-        let f = std::f64::consts::FRAC_1_SQRT_2;
-        let qp: V6 = std::array::from_fn(|c| (a0[c] - t[c]) * f);
-        let qm: V6 = std::array::from_fn(|c| (a0[c] + t[c]) * f);
-        let (lp, lm) = (ib2 * big, ib2 / big);
-        let sp: V6 = std::array::from_fn(|c| lp * qp[c]);
-        let sm: V6 = std::array::from_fn(|c| lm * qm[c]);
-        let st: V6 = std::array::from_fn(|c| ib2 * t[c]);
-        let mut k = 0;
-        for i in 0..6 {
-            for j in 0..=i {
-                h[k + j] +=
-                    sp[i] * qp[j] + sm[i] * qm[j] + (ib2 * self.tail_gram[k + j] - st[i] * t[j]);
-            }
-            k += i + 1;
+        let (lp, lm) = (ib * sq * FRAC_1_SQRT_2, ib / sq * FRAC_1_SQRT_2);
+        out.push(std::array::from_fn(|c| lp * (a0[c] - t[c])));
+        out.push(std::array::from_fn(|c| lm * (a0[c] + t[c])));
+        for p in self.perp.iter().take(N.saturating_sub(2)) {
+            let mut row = [0.0; 6];
+            add_transpose(&self.a, p, &mut row);
+            out.push(row.map(|v| ib * v));
         }
     }
 
-    /// `acc += A^T V^-1 r = beta^-2 (2 p (J w)^T r - A^T J r)`, `p = A^T J w`.
+    /// Writes `v` in the eigenbasis of [`Block::push_rows`]: `B^T` of it is `A^T W^-1 v`.
     #[inline(always)]
-    fn add_schur_rhs(&self, p: &V6, r: &[f64; N], acc: &mut V6) {
-        let ib2 = self.sc.inv_beta2();
-        let t = 2.0 * self.sc.jw_dot(r);
-        let mut jr = *r;
-        for v in jr[1..].iter_mut() {
-            *v = -*v;
+    fn push_spectral(&self, v: &[f64; N], out: &mut Vec<f64>) {
+        if N == 1 {
+            out.push(v[0]);
+            return;
         }
-        let mut ajr = [0.0; 6];
-        add_transpose(&self.a, &jr, &mut ajr);
-        for c in 0..6 {
-            acc[c] += ib2 * (t * p[c] - ajr[c]);
+        let (hat, _) = self.sc.spectrum();
+        let ht = dot(&hat, v);
+        out.push((v[0] - ht) * FRAC_1_SQRT_2);
+        out.push((v[0] + ht) * FRAC_1_SQRT_2);
+        for p in self.perp.iter().take(N.saturating_sub(2)) {
+            out.push(dot(p, v));
         }
     }
 
     /// The step of the last iteration (`alpha` along the stored direction), then the first pass
-    /// at the new point `x`: residuals, the scaling, the block's share of `H` and of the
-    /// right-hand sides.
+    /// at the new point `x`: residuals, the scaling, the block's rows of the Newton system and
+    /// the parts of its right-hand sides.
     #[inline(never)]
-    pub(crate) fn first(&mut self, alpha: f64, x: &V6, acc: &mut First) {
+    pub(crate) fn first(&mut self, alpha: f64, x: &V6, acc: &mut First, rows: &mut Rows) {
         for k in 0..N {
             self.s[k] += alpha * self.ds[k];
             self.z[k] += alpha * self.dz[k];
@@ -327,30 +313,61 @@ impl<const N: usize> Block<N> {
             return;
         };
         self.sc = sc;
-        self.add_hessian(&mut acc.h);
-        let mut p = [0.0; 6];
-        add_transpose(&self.a, &sc.jw(), &mut p);
-        self.add_schur_rhs(&p, &self.rz, &mut acc.rz);
+        if N >= 3 {
+            self.perp = complement(&sc.spectrum().0);
+        }
+        self.push_rows(&mut rows.a);
+        self.push_spectral(&sc.lambda, &mut rows.lambda);
+        self.push_spectral(&sc.w_inv(&self.rz), &mut rows.wrz);
         self.ql = sc.lambda_div(&unit());
-        add_transpose(&self.a, &sc.w_inv(&self.ql), &mut acc.ql);
+        self.push_spectral(&self.ql, &mut rows.ql);
     }
 
-    /// The predictor (affine) direction from `dx`: `ds = -A dx - r_z` (the primal row) and
-    /// `dz = V^-1 (A dx + r_z) - z` (`V^-1 s = z` exactly, so that no large cancelling term is
-    /// formed); its step, `mu` after it, and Mehrotra's second-order term.
-    #[inline(never)]
-    pub(crate) fn second(&mut self, dx: &V6, acc: &mut Second) {
-        let adx = times(&self.a, dx);
-        let mut r = [0.0; N];
-        for k in 0..N {
-            r[k] = adx[k] + self.rz[k];
+    /// The number of rows the block writes ([`Block::push_rows`]).
+    pub(crate) const fn rows_count(&self) -> usize {
+        N
+    }
+
+    /// `W^-1` of the vector whose coordinates in the eigenbasis of [`Block::push_rows`] are `e`
+    /// (the block's entries of a least-squares residual `B dx - b`): `beta^-1 ((w_0 + r) q_+ e_+ +
+    /// (w_0 + r)^-1 q_- e_- + sum_p p e_p)`, `q_+- = (1, -+ w_hat) / sqrt 2`.
+    #[inline(always)]
+    fn force_step(&self, e: &[f64]) -> [f64; N] {
+        let ib = self.sc.inv_beta();
+        let mut out = [0.0; N];
+        if N == 1 {
+            out[0] = ib * e[0];
+            return out;
         }
-        let vr = self.sc.v_inv(&r);
-        let mut dz = [0.0; N];
+        let (hat, big) = self.sc.spectrum();
+        let sq = big.sqrt();
+        let (p, m) = (
+            ib * sq * e[0] * FRAC_1_SQRT_2,
+            ib / sq * e[1] * FRAC_1_SQRT_2,
+        );
+        out[0] = p + m;
+        for k in 1..N {
+            out[k] = (m - p) * hat[k];
+        }
+        for (perp, ej) in self.perp.iter().zip(&e[2..]) {
+            for k in 1..N {
+                out[k] += ib * ej * perp[k];
+            }
+        }
+        out
+    }
+
+    /// The predictor (affine) direction: `ds = -A dx - r_z` (the primal row) and `dz = W^-1 e`,
+    /// `e = B dx - b` the block's part of the least-squares residual (`dz = V^-1 (A dx + r_z) -
+    /// z`, without forming the terms of size `|W^-1|^2 |A dx|` that cancel); its step, `mu`
+    /// after it, and Mehrotra's second-order term.
+    #[inline(never)]
+    pub(crate) fn second(&mut self, dx: &V6, e: &[f64], acc: &mut Second, pc: &mut Vec<f64>) {
+        let adx = times(&self.a, dx);
+        let dz = self.force_step(e);
         let mut ds = [0.0; N];
         for k in 0..N {
-            dz[k] = vr[k] - self.z[k];
-            ds[k] = -r[k];
+            ds[k] = -(adx[k] + self.rz[k]);
         }
         acc.alpha = acc
             .alpha
@@ -360,36 +377,22 @@ impl<const N: usize> Block<N> {
         acc.quad += dot(&ds, &dz);
         let corr = jordan(&self.sc.w_inv(&ds), &self.sc.w(&dz));
         self.pc = self.sc.lambda_div(&corr);
-        add_transpose(&self.a, &self.sc.w_inv(&self.pc), &mut acc.pc);
+        self.push_spectral(&self.pc, pc);
     }
 
-    /// The corrector (combined) direction from `dx`, with `q = pc - sigma mu (lambda \ e)`:
-    /// `ds = -A dx - eta r_z` and `dz = V^-1 (A dx + eta r_z) - z - W^-1 q`; its step and `A^T dz`.
+    /// The corrector (combined) direction: `ds = -A dx - eta r_z` and `dz = W^-1 e` (`= V^-1 (A
+    /// dx + eta r_z) - z - W^-1 q`, `q = pc - sigma mu (lambda \ e)`); its step.
     #[inline(never)]
-    pub(crate) fn third(&mut self, dx: &V6, k: &Corrector, acc: &mut Third) {
+    pub(crate) fn third(&mut self, dx: &V6, e: &[f64], k: &Corrector, acc: &mut Third) {
         let adx = times(&self.a, dx);
-        let mut r = [0.0; N];
-        let mut q = [0.0; N];
+        self.dz = self.force_step(e);
         for i in 0..N {
-            r[i] = adx[i] + k.eta * self.rz[i];
-            q[i] = self.pc[i] - k.sigma_mu * self.ql[i];
-        }
-        let vr = self.sc.v_inv(&r);
-        let wq = self.sc.w_inv(&q);
-        for i in 0..N {
-            self.dz[i] = vr[i] - self.z[i] - wq[i];
-            self.ds[i] = -r[i];
+            self.ds[i] = -(adx[i] + k.eta * self.rz[i]);
         }
         acc.alpha = acc
             .alpha
             .min(max_step(&self.s, self.sc.det_s, &self.ds))
             .min(max_step(&self.z, self.sc.det_z, &self.dz));
-        let mut atdz = [0.0; 6];
-        add_transpose(&self.a, &self.dz, &mut atdz);
-        for c in 0..6 {
-            acc.atdz[c] += atdz[c];
-            acc.atdz_terms += atdz[c].abs();
-        }
     }
 
     /// The block's current multipliers: its force in block coordinates.
@@ -421,31 +424,91 @@ impl<const N: usize> Block<N> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn schur_complement_is_the_blocks_operator() {
+    /// A block near the cone's boundary (the slack `1e-10` from it), where `W`'s eigenvalues
+    /// span 1e10, and the interior of the cone at once.
+    fn blocks() -> Vec<Block<4>> {
         let a: [V6; 4] = std::array::from_fn(|k| {
             std::array::from_fn(|c| ((k * 7 + c * 3) % 5) as f64 - 1.7 + 0.1 * k as f64)
         });
-        let mut b = Block::new(a);
-        b.s = [2.0, 0.3, -1.1, 0.5];
-        b.z = [1.5, -0.7, 0.2, 0.9];
-        let mut f = First::default();
-        b.first(0.0, &[0.0; 6], &mut f);
-        let mut h = [[0.0; 6]; 6];
-        for (k, &(i, j)) in PACKED.iter().enumerate() {
-            h[i][j] = f.h[k];
-            h[j][i] = f.h[k];
+        let mut inner = Block::new(a);
+        inner.s = [2.0, 0.3, -1.1, 0.5];
+        inner.z = [1.5, -0.7, 0.2, 0.9];
+        let mut edge = Block::new(a);
+        let t = [0.6, -0.64, 0.48];
+        let norm: f64 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+        edge.s = [norm.sqrt() + 1e-10, t[0], t[1], t[2]];
+        edge.z = [1.0, -0.6 + 1e-3, 0.64, -0.48];
+        vec![inner, edge]
+    }
+
+    #[test]
+    fn the_rows_gram_is_the_blocks_operator_and_the_spectral_coordinates_its_right_hand_side() {
+        for mut b in blocks() {
+            let mut f = First::default();
+            let mut rows = Rows::default();
+            b.first(0.0, &[0.0; 6], &mut f, &mut rows);
+            assert!(f.interior);
+            assert_eq!(rows.a.len(), 4);
+            let x = [0.3, -1.0, 0.5, 2.0, -0.2, 0.7];
+            // B^T B x against A^T V^-1 A x.
+            let mut op = [0.0; 6];
+            add_transpose(&b.a, &b.sc.w_inv(&b.sc.w_inv(&times(&b.a, &x))), &mut op);
+            let mut gram = [0.0; 6];
+            for row in &rows.a {
+                let bx: f64 = (0..6).map(|c| row[c] * x[c]).sum();
+                for c in 0..6 {
+                    gram[c] += row[c] * bx;
+                }
+            }
+            let size = op.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for c in 0..6 {
+                assert!((gram[c] - op[c]).abs() < 1e-12 * size, "{gram:?} {op:?}");
+            }
+            // B^T (spectral v) against A^T W^-1 v.
+            let v = [0.4, -0.2, 1.0, 0.3];
+            let mut sv = Vec::new();
+            b.push_spectral(&v, &mut sv);
+            let mut bt = [0.0; 6];
+            for (row, s) in rows.a.iter().zip(&sv) {
+                for c in 0..6 {
+                    bt[c] += row[c] * s;
+                }
+            }
+            let mut want = [0.0; 6];
+            add_transpose(&b.a, &b.sc.w_inv(&v), &mut want);
+            let size = want.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for c in 0..6 {
+                assert!((bt[c] - want[c]).abs() < 1e-12 * size, "{bt:?} {want:?}");
+            }
         }
-        let x = [0.3, -1.0, 0.5, 2.0, -0.2, 0.7];
-        let mut op = [0.0; 6];
-        add_transpose(&b.a, &b.sc.v_inv(&times(&b.a, &x)), &mut op);
-        for i in 0..6 {
-            let hx: f64 = (0..6).map(|j| h[i][j] * x[j]).sum();
-            assert!(
-                (hx - op[i]).abs() < 1e-12 * (1.0 + hx.abs()),
-                "{hx} {}",
-                op[i]
-            );
+    }
+
+    #[test]
+    fn the_complement_completes_an_orthonormal_basis_of_the_tail() {
+        let dirs: [[f64; 3]; 5] = [
+            [0.6, -0.64, 0.48],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [1e-9, -2e-9, -1.0],
+            [-0.8, 0.0, 0.6],
+        ];
+        for d in dirs {
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let hat = [0.0, d[0] / n, d[1] / n, d[2] / n];
+            let p = complement(&hat);
+            let basis = [hat, p[0], p[1]];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    assert!(
+                        (dot(&basis[i], &basis[j]) - want).abs() < 1e-14,
+                        "{d:?} {p:?}"
+                    );
+                }
+            }
         }
+        let p = complement(&[0.0, 0.6, -0.8]);
+        assert!(p[0][0] == 0.0 && (p[0][1] * 0.6 - p[0][2] * 0.8).abs() < 1e-16);
+        assert!((dot(&p[0], &p[0]) - 1.0).abs() < 1e-15);
     }
 }

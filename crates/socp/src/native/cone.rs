@@ -46,6 +46,17 @@ fn tail_norm<const N: usize>(x: &[f64; N]) -> f64 {
     acc.sqrt()
 }
 
+/// A unit vector of the tail (`w_hat` where `w_1 = 0`, so that every tail direction is an
+/// eigenvector).
+#[inline(always)]
+fn unit_tail<const N: usize>() -> [f64; N] {
+    let mut out = [0.0; N];
+    if N > 1 {
+        out[1] = 1.0;
+    }
+    out
+}
+
 /// `x^T J x = x_0^2 - |x_1|^2`, without the cancellation of the plain difference.
 #[inline(always)]
 fn det<const N: usize>(x: &[f64; N]) -> f64 {
@@ -65,6 +76,9 @@ pub(crate) struct Scaling<const N: usize> {
     w: [f64; N],
     /// `1 / (1 + w_0)`.
     inv_1w: f64,
+    /// `w_1 / |w_1|` and `(w_0 + |w_1|)^2` (see [`Scaling::spectrum`]).
+    hat: [f64; N],
+    big: f64,
     /// `lambda = W z = W^-1 s`.
     pub(crate) lambda: [f64; N],
     inv_lambda0: f64,
@@ -84,6 +98,8 @@ impl<const N: usize> Scaling<N> {
             inv_beta: 1.0,
             w: e,
             inv_1w: 0.5,
+            hat: unit_tail(),
+            big: 1.0,
             lambda: e,
             inv_lambda0: 1.0,
             inv_det_lambda: 1.0,
@@ -122,12 +138,27 @@ impl<const N: usize> Scaling<N> {
             inv_beta: 1.0 / beta,
             w,
             inv_1w: 1.0 / (1.0 + w[0]),
+            hat: [0.0; N],
+            big: 0.0,
             lambda: [0.0; N],
             inv_lambda0: 0.0,
             inv_det_lambda: inv,
             det_s: ds,
             det_z: dz,
         };
+        let r = tail_norm(&w);
+        sc.hat = if r > 0.0 {
+            let ir = 1.0 / r;
+            let mut hat = w;
+            hat[0] = 0.0;
+            for v in hat[1..].iter_mut() {
+                *v *= ir;
+            }
+            hat
+        } else {
+            unit_tail()
+        };
+        sc.big = (w[0] + r) * (w[0] + r);
         sc.lambda = sc.w(z);
         sc.inv_lambda0 = 1.0 / sc.lambda[0];
         Some(sc)
@@ -181,63 +212,20 @@ impl<const N: usize> Scaling<N> {
         out
     }
 
-    /// `V^-1 x = W^-2 x = beta^-2 (2 (J w) ((J w)^T x) - J x)`.
-    #[inline(always)]
-    pub(crate) fn v_inv(&self, x: &[f64; N]) -> [f64; N] {
-        let t = 2.0 * self.jw_dot(x);
-        let ib2 = self.inv_beta2();
-        let mut out = [0.0; N];
-        out[0] = ib2 * (t * self.w[0] - x[0]);
-        for k in 1..N {
-            out[k] = ib2 * (-t * self.w[k] + x[k]);
-        }
-        out
-    }
-
-    /// `(J w)^T x`.
-    #[inline(always)]
-    pub(crate) fn jw_dot(&self, x: &[f64; N]) -> f64 {
-        let mut t = self.w[0] * x[0];
-        for k in 1..N {
-            t -= self.w[k] * x[k];
-        }
-        t
-    }
-
-    /// `J w`: `V^-1 = beta^-2 (2 (J w) (J w)^T - J)`.
-    #[inline(always)]
-    pub(crate) fn jw(&self) -> [f64; N] {
-        let mut out = self.w;
-        for k in 1..N {
-            out[k] = -out[k];
-        }
-        out
-    }
-
     /// The spectrum of `V^-1 = beta^-2 (2 (J w)(J w)^T - J)`, for `N >= 2`: with `r = |w_1|` and
     /// `w_hat = w_1 / r`, the eigenvalues are `beta^-2 (w_0 + r)^2` along `(1, -w_hat)`,
     /// `beta^-2 (w_0 - r)^2 = beta^-2 / (w_0 + r)^2` along `(1, w_hat)`, and `beta^-2` on the
     /// rest of the tail. Returns `(w_hat, (w_0 + r)^2)`.
+    /// (`W^-1` has the square roots of these eigenvalues, on the same vectors.)
     #[inline(always)]
     pub(crate) fn spectrum(&self) -> ([f64; N], f64) {
-        let r = tail_norm(&self.w);
-        let mut hat = [0.0; N];
-        if r > 0.0 {
-            let ir = 1.0 / r;
-            for k in 1..N {
-                hat[k] = self.w[k] * ir;
-            }
-        } else if N > 1 {
-            hat[1] = 1.0;
-        }
-        let big = self.w[0] + r;
-        (hat, big * big)
+        (self.hat, self.big)
     }
 
-    /// `beta^-2`.
+    /// `beta^-1`.
     #[inline(always)]
-    pub(crate) fn inv_beta2(&self) -> f64 {
-        self.inv_beta * self.inv_beta
+    pub(crate) fn inv_beta(&self) -> f64 {
+        self.inv_beta
     }
 
     /// `lambda \ r`: the `v` with `lambda o v = r`.
@@ -342,7 +330,6 @@ mod tests {
         // V and V^-1 are W^2 and W^-2.
         let x = [0.3, 1.0, -2.0, 0.1];
         assert!(close(&sc.v(&x), &sc.w(&sc.w(&x)), 1e-13));
-        assert!(close(&sc.v_inv(&x), &sc.w_inv(&sc.w_inv(&x)), 1e-13));
         // lambda's determinant and the division by it.
         let l = sc.lambda;
         assert!((det(&l) - (det(&s) * det(&z)).sqrt()).abs() < 1e-12);

@@ -13,29 +13,20 @@
 //! and the duality gap `e^T z - c^T x`. At an optimum `(x, z)` solve the pair; a wrench that
 //! cannot be balanced lets `c^T x` grow without bound inside the polar set, and the iteration
 //! stops once it reaches the amplification limit (a certificate). Each Newton system
-//! reduces to `H dx = r1 + B^T y` with `H = sum B^T B` (6 x 6), solved once for the predictor
-//! and once for the corrector; the corrector's residual `A^T dz` is refined against when the
-//! Schur complement's round-off (large near the optimum, where `W` spans many decades) would
-//! spoil the step.
+//! reduces to `B^T B dx = r1 + B^T b`, `B = W^-1 A`, six unknowns: one Householder
+//! factorization of `B` per iteration (`lsq.rs`, never `B^T B` itself, whose condition number is
+//! the square of `B`'s), solved once for the predictor and once for the corrector. Each
+//! block's `dz` is `W^-1` of its part of the least-squares residual `B dx - b`, which the
+//! factorization gives to round-off of `b`: formed as `V^-1 (A dx + r) - z - ..`, its terms of
+//! size `|W^-1|^2 |A dx|` cancelled, and near a degenerate optimum (a ring of two fingers, whose
+//! optimal `u` lie on an edge the iterate moves along) their round-off unbalanced the forces.
 
 use super::active::ActiveSet;
-use super::block::{Corrector, First, PACKED, Packed, Second, Third};
+use super::block::{Corrector, First, Rows, Second, Third};
 use super::cone::dot6;
+use super::lsq::Factor;
 use super::{Blocks, End, FEAS_TOL, GAP_TOL, MAX_ITER, Metric, V6, certify, failed};
 use sfc_core::DistributeError;
-
-/// A Cholesky pivot below this fraction of its diagonal entry is round-off (see [`Newton::factor`]).
-const PIVOT_FLOOR: f64 = 1e-14;
-
-/// The most refinement steps of one corrector direction.
-const REFINE_STEPS: usize = 3;
-
-/// The corrector's first-row residual is refined while it exceeds this fraction of what the
-/// step is to remove (`eta |r_x|`) ...
-const REFINE_REL: f64 = 1e-2;
-
-/// ... and this fraction of the terms it is made of (below it, round-off).
-const REFINE_FLOOR: f64 = 1e-14;
 
 /// How often a step is halved when its point rounds onto a cone's boundary.
 const BACKTRACKS: usize = 8;
@@ -48,82 +39,6 @@ const CROSSOVER: [f64; 3] = [1e-2, 1e-3, 1e-6];
 
 /// The fraction of the way to the cone's boundary that a step goes.
 const STEP_FRACTION: f64 = 0.99;
-
-/// The Cholesky factor of the 6 x 6 Newton matrix.
-#[derive(Debug, Clone, Copy)]
-struct Newton {
-    l: [[f64; 6]; 6],
-    inv_diag: V6,
-}
-
-impl Newton {
-    /// Factors `h` (its lower triangle) by Cholesky. Coordinates from `rank` on are outside the
-    /// rows' span (see `Metric`): their block of `h` is zero and is replaced by the identity,
-    /// so their steps are zero. A pivot that cancels to round-off of its diagonal entry is
-    /// raised to that round-off, so that the step in that direction is finite; the rule is
-    /// relative to each diagonal entry, so it does not depend on how the variables are scaled.
-    #[inline(never)]
-    fn factor(packed: &Packed, rank: usize) -> Option<Self> {
-        let mut h = [[0.0; 6]; 6];
-        for (k, &(i, j)) in PACKED.iter().enumerate() {
-            h[i][j] = packed[k];
-            h[j][i] = packed[k];
-        }
-        for i in rank..6 {
-            for j in 0..6 {
-                h[i][j] = 0.0;
-                h[j][i] = 0.0;
-            }
-            h[i][i] = 1.0;
-        }
-        if !h.iter().flatten().all(|v| v.is_finite()) {
-            return None;
-        }
-        let dmax = (0..6).map(|i| h[i][i]).fold(0.0_f64, f64::max);
-        if dmax.is_nan() || dmax <= 0.0 {
-            return None;
-        }
-        let mut l = [[0.0; 6]; 6];
-        let mut inv_diag = [0.0; 6];
-        for j in 0..6 {
-            let mut d = h[j][j];
-            for k in 0..j {
-                d -= l[j][k] * l[j][k];
-            }
-            let floor = PIVOT_FLOOR * h[j][j].max(f64::MIN_POSITIVE * dmax.max(1.0));
-            let ljj = d.max(floor).sqrt();
-            l[j][j] = ljj;
-            inv_diag[j] = 1.0 / ljj;
-            for i in j + 1..6 {
-                let mut v = h[i][j];
-                for k in 0..j {
-                    v -= l[i][k] * l[j][k];
-                }
-                l[i][j] = v * inv_diag[j];
-            }
-        }
-        Some(Newton { l, inv_diag })
-    }
-
-    /// `H x = b`.
-    #[inline(never)]
-    fn solve(&self, b: &V6) -> V6 {
-        let mut y = *b;
-        for i in 0..6 {
-            for k in 0..i {
-                y[i] -= self.l[i][k] * y[k];
-            }
-            y[i] *= self.inv_diag[i];
-        }
-        for i in (0..6).rev() {
-            for k in i + 1..6 {
-                y[i] -= self.l[k][i] * y[k];
-            }
-            y[i] *= self.inv_diag[i];
-        }
-        y
-    }
-}
 
 /// What a solve of the normalized problem aims at, in its units (`s` of the original problem
 /// is `scale` times the normalized one).
@@ -161,10 +76,6 @@ fn norm(v: &V6) -> f64 {
     dot6(v, v).sqrt()
 }
 
-fn axpy(a: f64, x: &V6, y: &V6) -> V6 {
-    std::array::from_fn(|i| a * x[i] + y[i])
-}
-
 /// Iterates from `y` (and the blocks' `s`, `z`) on the normalized problem (`|c| = 1`, rows
 /// scaled and rotated, coordinates from `rank` on held at zero) until a certificate holds, or,
 /// with an active-set path, until the active set read off an iterate at one of the
@@ -198,6 +109,8 @@ pub(crate) fn iterate(
         }
     }
     let (mut alpha, mut dx) = (0.0, [0.0; 6]);
+    let mut rows = Rows::default();
+    let mut b = Vec::new();
     // Whether the last iterate's forces balanced c to FEAS_TOL.
     let mut feasible = false;
     for it in 0..MAX_ITER {
@@ -214,10 +127,11 @@ pub(crate) fn iterate(
         let was_feasible = feasible;
         for _ in 0..BACKTRACKS {
             f = First::default();
+            rows.clear();
             for i in 0..6 {
                 y[i] += (alpha - taken) * dx[i];
             }
-            each_block!(blocks, b => b.first(alpha - taken, y, &mut f));
+            each_block!(blocks, b => b.first(alpha - taken, y, &mut f, &mut rows));
             taken = alpha;
             rx = std::array::from_fn(|i| f.atz[i] - c[i]);
             feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
@@ -269,55 +183,49 @@ pub(crate) fn iterate(
                 it,
             );
         }
-        let Some(newton) = Newton::factor(&f.h, rank) else {
+        let Some(newton) = Factor::new(&mut rows.a, rank) else {
             return (Err(failed("the Newton matrix is not finite")), it);
         };
 
-        // Predictor (affine scaling): H dx = -r_x + A^T V^-1 (s - r_z), A^T V^-1 s = A^T z.
-        let g: V6 = std::array::from_fn(|i| -rx[i] + f.atz[i] - f.rz[i]);
-        let dx_a = newton.solve(&g);
+        // Predictor (affine scaling): r1 = -r_x, b = W^-1 (s - r_z) = lambda - W^-1 r_z.
+        b.clear();
+        b.extend(rows.lambda.iter().zip(&rows.wrz).map(|(l, w)| l - w));
+        let dx_a = newton.solve(&rows.a, &rx.map(|v| -v), &mut b);
         let mut p = Second::default();
-        each_block!(blocks, b => b.second(&dx_a, &mut p));
+        rows.pc.clear();
+        let mut e = b.as_slice();
+        each_block!(blocks, blk => {
+            let (mine, rest) = e.split_at(blk.rows_count().min(e.len()));
+            blk.second(&dx_a, mine, &mut p, &mut rows.pc);
+            e = rest;
+        });
         let alpha_aff = p.alpha.min(1.0);
         // Mehrotra's centring: sigma = (mu_aff / mu)^3.
         let mu_aff = (f.sz + alpha_aff * p.lin + alpha_aff * alpha_aff * p.quad) / nu;
         let sigma = (mu_aff / mu).clamp(0.0, 1.0).powi(3);
 
-        // Corrector: H dx = -eta r_x + A^T V^-1 (-eta r_z + s + W (pc - sigma mu (lambda \ e))).
+        // Corrector: r1 = -eta r_x, b = W^-1 (s - eta r_z) + pc - sigma mu (lambda \ e).
         let k = Corrector {
             eta: 1.0 - sigma,
             sigma_mu: sigma * mu,
         };
         let r1: V6 = rx.map(|v| -k.eta * v);
-        let g: V6 = std::array::from_fn(|i| {
-            r1[i] - k.eta * f.rz[i] + f.atz[i] + p.pc[i] - k.sigma_mu * f.ql[i]
-        });
-        dx = newton.solve(&g);
+        b.clear();
+        b.extend(
+            rows.lambda
+                .iter()
+                .zip(&rows.wrz)
+                .zip(rows.pc.iter().zip(&rows.ql))
+                .map(|((l, w), (pc, ql))| l - k.eta * w + pc - k.sigma_mu * ql),
+        );
+        dx = newton.solve(&rows.a, &r1, &mut b);
         let mut t = Third::default();
-        each_block!(blocks, b => b.third(&dx, &k, &mut t));
-        // Refinement against the first row, A^T dz = r1, while it helps: a correction that
-        // makes the residual larger (the Schur complement's round-off exceeds what it corrects)
-        // is taken back.
-        let mut last = f64::INFINITY;
-        let mut previous = dx;
-        for _ in 0..=REFINE_STEPS {
-            let res: V6 = std::array::from_fn(|i| r1[i] - t.atdz[i]);
-            let r = norm(&res);
-            if r > last {
-                dx = previous;
-                t = Third::default();
-                each_block!(blocks, b => b.third(&dx, &k, &mut t));
-                break;
-            }
-            if r <= REFINE_REL * norm(&r1) || r <= REFINE_FLOOR * t.atdz_terms {
-                break;
-            }
-            last = r;
-            previous = dx;
-            dx = axpy(1.0, &newton.solve(&res), &dx);
-            t = Third::default();
-            each_block!(blocks, b => b.third(&dx, &k, &mut t));
-        }
+        let mut e = b.as_slice();
+        each_block!(blocks, blk => {
+            let (mine, rest) = e.split_at(blk.rows_count().min(e.len()));
+            blk.third(&dx, mine, &k, &mut t);
+            e = rest;
+        });
         alpha = (STEP_FRACTION * t.alpha).min(1.0);
         if !(alpha.is_finite() && dx.iter().all(|v| v.is_finite())) {
             return (Err(failed("the Newton direction is not finite")), it);

@@ -37,10 +37,13 @@
 //!    iterates keep `s = e - A u` exactly primal feasible from the start `u = 0`, `s = e`
 //!    (perfectly centred, because the right-hand sides are `e`), and whose multipliers `z`
 //!    converge to the forces; a wrench that cannot be balanced drives `c^T u` up to the
-//!    amplification limit inside the polar set. Each iteration's Newton system reduces to a
-//!    6 x 6 positive definite matrix `H = sum_blocks (W^-1 A)^T (W^-1 A)`, assembled in one
-//!    pass over the blocks and factored by Cholesky; so an iteration costs O(m), and there is
-//!    nothing of size `m x m` anywhere. On a grasp of many blocks it runs first on a working
+//!    amplification limit inside the polar set. Each iteration's Newton system is the
+//!    least-squares problem `B dx = b` in six unknowns, `B = W^-1 A` the blocks' rows scaled by
+//!    their Nesterov-Todd scaling (written in one pass over the blocks, `N` rows per block),
+//!    solved by a Householder factorization of `B` ([`lsq`]; never its normal equations
+//!    `B^T B`, whose condition number is the square of `B`'s and exceeds double precision near
+//!    a degenerate optimum), which also gives every block's force step from the residual; so
+//!    an iteration costs O(m), and there is nothing of size `m x m` anywhere. On a grasp of many blocks it runs first on a working
 //!    set (the blocks most loaded at the coarse LP's optimum, grown by those its optimum
 //!    overloads: few contacts are tight at an optimum, so the set stays small), then, if that
 //!    does not end on a certificate, on every block, handing its iterate to the active-set
@@ -103,6 +106,7 @@ mod active;
 mod block;
 mod cone;
 mod ipm;
+mod lsq;
 
 use block::Block;
 use cone::dot6;
