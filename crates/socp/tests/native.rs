@@ -229,14 +229,13 @@ fn many_contacts_are_solved_on_a_working_set() {
 /// ring, soft fingers on a ring): the optimality conditions have no unique solution (`y` moves
 /// along an edge of optima), which the least-norm Newton step handles; native then answers,
 /// certified, what clarabel answers.
-/// The next four: two antipodal soft-elliptic fingers of `mu` near 0.005, where a full
-/// interior-point step near the optimum made the balanced forces unbalanced again (a Newton
-/// direction inaccurate in the ill-conditioned Schur complement) and the iterate then stuck at a
-/// cone's boundary; a step may no longer unbalance balanced forces. The last (`mu = 0.003`,
-/// spin friction 49 mm on a grasp of 1.2 mm, `s = 1.4e8` for a pure moment): the normal
-/// equations' matrix had eigenvalues below its round-off, and the forces' steps, formed as
-/// differences of terms `1e8` times larger, unbalanced them; the Newton system is now solved as
-/// the least-squares problem it is (`lsq.rs`).
+/// The last five: two antipodal soft-elliptic fingers of `mu` between 0.003 and 0.023, solved
+/// after the case's earlier wrenches as the soak solves them. Near the optimum a full
+/// interior-point step unbalanced forces already balanced to 1e-9 and the iterate then stuck at
+/// a cone's boundary: the normal equations' matrix had eigenvalues below its round-off (on
+/// 76374, `mu = 0.003`, spin friction 49 mm on a grasp of 1.2 mm, from 1.5e8 down to 4e-9), and
+/// the forces' steps, formed as differences of terms `1e8` times larger, unbalanced them. The
+/// Newton system is now solved as the least-squares problem it is (`lsq.rs`).
 #[test]
 fn degenerate_optima_on_rings_are_answered_and_equal_clarabel() {
     for (seed, wrench) in [

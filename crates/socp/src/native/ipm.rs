@@ -111,20 +111,12 @@ pub(crate) fn iterate(
     let (mut alpha, mut dx) = (0.0, [0.0; 6]);
     let mut rows = Rows::default();
     let mut b = Vec::new();
-    // Whether the last iterate's forces balanced c to FEAS_TOL.
-    let mut feasible = false;
     for it in 0..MAX_ITER {
-        // The last step, then residuals, scaling, the Newton matrix and right-hand sides. A step
-        // whose point rounds onto a cone's boundary is shortened (back along the same direction)
-        // until every block's scaling exists, and so is one that unbalances forces that were
-        // balanced to FEAS_TOL: near a degenerate optimum the Schur complement is so ill
-        // conditioned that a full step's direction can be wrong by more than the residual left,
-        // and the iterate then stalled at a cone's boundary (two antipodal fingers of mu = 0.008,
-        // hard case 72544).
+        // The last step, then residuals, scaling, the Newton system's rows and right-hand sides.
+        // A step whose point rounds onto a cone's boundary is shortened (back along the same
+        // direction) until every block's scaling exists.
         let mut f = First::default();
         let mut taken = 0.0;
-        let mut rx = [0.0; 6];
-        let was_feasible = feasible;
         for _ in 0..BACKTRACKS {
             f = First::default();
             rows.clear();
@@ -133,13 +125,14 @@ pub(crate) fn iterate(
             }
             each_block!(blocks, b => b.first(alpha - taken, y, &mut f, &mut rows));
             taken = alpha;
-            rx = std::array::from_fn(|i| f.atz[i] - c[i]);
-            feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
-            if f.interior && (feasible || !was_feasible) {
+            if f.interior {
                 break;
             }
             alpha *= 0.5;
         }
+        let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
+        // Whether the forces balance c to FEAS_TOL.
+        let feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
         let x = *y;
         let cx = dot6(c, &x);
         let mu = f.sz / nu;
