@@ -3,9 +3,10 @@
 //! The Newton system (see `ipm.rs`) is solved as the least-squares problem `B dx = b` in six
 //! unknowns (`lsq.rs`), `B = W^-1 A` every block's rows scaled by its Nesterov-Todd scaling: so
 //! the first pass writes each block's rows of `B`, and the parts of `b` it knows, into [`Rows`];
-//! the rest is computed from `dx` after the solve: a block's `dz = V^-1 (A dx - r)` (`V = W^2`)
-//! for the second row's right-hand side `r`. The rows and `b` are written in the eigenbasis of
-//! `W` ([`Scaling::spectrum`]), where each entry is computed to its own relative accuracy.
+//! the rest comes back from the solve: a block's `dz` is `W^-1` of its part of the residual
+//! `B dx - b`, and `ds = -A dx - r` for the primal row's right-hand side `r`. The rows, `b` and
+//! the residual are written in an orthonormal eigenbasis of `W` ([`Scaling::spectrum`]), where
+//! each entry is computed to its own relative accuracy: `N` rows per block.
 
 use super::V6;
 use super::cone::{Scaling, dot, jordan, max_step, tail};

@@ -49,7 +49,9 @@ impl Factor {
                 return None;
             }
             if norm == 0.0 {
-                // A direction no row sees: its step is zero.
+                // A column of zeros within the rows' rank: `A`'s columns there are not zero and
+                // every scaling is positive definite, so this is not reached; `R` keeps the
+                // identity's row, which keeps the step finite.
                 continue;
             }
             let mut diag = head;
