@@ -257,8 +257,7 @@ impl<const N: usize> Block<N> {
             out.push(a0.map(|v| ib * v));
             return;
         }
-        let (hat, big) = self.sc.spectrum();
-        let sq = big.sqrt();
+        let (hat, sq) = self.sc.spectrum();
         let mut t = [0.0; 6];
         add_transpose(&self.a, &hat, &mut t);
         let (lp, lm) = (ib * sq * FRAC_1_SQRT_2, ib / sq * FRAC_1_SQRT_2);
@@ -340,8 +339,7 @@ impl<const N: usize> Block<N> {
             out[0] = ib * e[0];
             return out;
         }
-        let (hat, big) = self.sc.spectrum();
-        let sq = big.sqrt();
+        let (hat, sq) = self.sc.spectrum();
         let (p, m) = (
             ib * sq * e[0] * FRAC_1_SQRT_2,
             ib / sq * e[1] * FRAC_1_SQRT_2,

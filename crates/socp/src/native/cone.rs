@@ -76,9 +76,9 @@ pub(crate) struct Scaling<const N: usize> {
     w: [f64; N],
     /// `1 / (1 + w_0)`.
     inv_1w: f64,
-    /// `w_1 / |w_1|` and `(w_0 + |w_1|)^2` (see [`Scaling::spectrum`]).
+    /// `w_1 / |w_1|` and `w_0 + |w_1|` (see [`Scaling::spectrum`]).
     hat: [f64; N],
-    big: f64,
+    wr: f64,
     /// `lambda = W z = W^-1 s`.
     pub(crate) lambda: [f64; N],
     inv_lambda0: f64,
@@ -99,7 +99,7 @@ impl<const N: usize> Scaling<N> {
             w: e,
             inv_1w: 0.5,
             hat: unit_tail(),
-            big: 1.0,
+            wr: 1.0,
             lambda: e,
             inv_lambda0: 1.0,
             inv_det_lambda: 1.0,
@@ -139,7 +139,7 @@ impl<const N: usize> Scaling<N> {
             w,
             inv_1w: 1.0 / (1.0 + w[0]),
             hat: [0.0; N],
-            big: 0.0,
+            wr: 0.0,
             lambda: [0.0; N],
             inv_lambda0: 0.0,
             inv_det_lambda: inv,
@@ -158,7 +158,7 @@ impl<const N: usize> Scaling<N> {
         } else {
             unit_tail()
         };
-        sc.big = (w[0] + r) * (w[0] + r);
+        sc.wr = w[0] + r;
         sc.lambda = sc.w(z);
         sc.inv_lambda0 = 1.0 / sc.lambda[0];
         Some(sc)
@@ -212,14 +212,13 @@ impl<const N: usize> Scaling<N> {
         out
     }
 
-    /// The spectrum of `V^-1 = beta^-2 (2 (J w)(J w)^T - J)`, for `N >= 2`: with `r = |w_1|` and
-    /// `w_hat = w_1 / r`, the eigenvalues are `beta^-2 (w_0 + r)^2` along `(1, -w_hat)`,
-    /// `beta^-2 (w_0 - r)^2 = beta^-2 / (w_0 + r)^2` along `(1, w_hat)`, and `beta^-2` on the
-    /// rest of the tail. Returns `(w_hat, (w_0 + r)^2)`.
-    /// (`W^-1` has the square roots of these eigenvalues, on the same vectors.)
+    /// The spectrum of `W^-1` (and of `V^-1 = W^-2`, its square), for `N >= 2`: with `r = |w_1|`
+    /// and `w_hat = w_1 / r`, the eigenvalues of `W^-1` are `beta^-1 (w_0 + r)` along
+    /// `(1, -w_hat)`, `beta^-1 (w_0 - r) = beta^-1 / (w_0 + r)` along `(1, w_hat)` (`w^T J w = 1`),
+    /// and `beta^-1` on the rest of the tail. Returns `(w_hat, w_0 + r)`.
     #[inline(always)]
     pub(crate) fn spectrum(&self) -> ([f64; N], f64) {
-        (self.hat, self.big)
+        (self.hat, self.wr)
     }
 
     /// `beta^-1`.
