@@ -54,6 +54,10 @@ enum Task {
         /// Compare the exact problem's two backends (native against clarabel) instead.
         #[arg(long)]
         exact: bool,
+        /// Run the agreement suite (the flask cases, 1050 seeded random grasps, the rings)
+        /// through polar and the backend instead of the hard cases.
+        #[arg(long, conflicts_with = "exact")]
+        suite: bool,
     },
 }
 
@@ -84,11 +88,14 @@ fn main() -> ExitCode {
             first,
             backend,
             exact,
+            suite,
         } => {
             let progress = Bar::new();
             let started = Instant::now();
             let r = if exact {
                 sfc_study::soak::run_exact(first, cases, &progress)
+            } else if suite {
+                sfc_study::soak::run_suite(1050, &backend, &progress)
             } else {
                 sfc_study::soak::run(first, cases, &backend, &progress)
             };
@@ -118,14 +125,18 @@ fn main() -> ExitCode {
                     r.uncertified
                 );
             } else {
+                let what = if suite {
+                    "the agreement suite".to_string()
+                } else {
+                    format!("seeds {first}..{}", first + cases)
+                };
                 println!(
-                    "soak: seeds {first}..{}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
+                    "soak: {what}: {} cases, {} wrenches through polar and l1lp-{backend} in {:.0} s: \
                  {} optimal and equal (relative {:e}, or {:e} kappa where ill-conditioned: {} wrenches, \
                  kappa up to {:.1e}), {} infeasible for both, {} that neither answers (listed below \
                  as undecided), {} disagreements ({} false infeasibles, \
                  {} false feasibles, {} values apart, taking {backend} as the judge); {} infeasible \
                  answers without an accepted certificate",
-                    first + cases,
                     r.cases,
                     r.wrenches,
                     started.elapsed().as_secs_f64(),
@@ -143,16 +154,22 @@ fn main() -> ExitCode {
                     r.uncertified
                 );
             }
+            for (method, c) in &r.status {
+                println!(
+                    "  {method}: {} optimal, {} infeasible, {} unproven, {} failed",
+                    c.optimal, c.infeasible, c.unproven, c.failed
+                );
+            }
             for d in r.undecided.iter().take(50) {
                 println!(
-                    "  undecided: seed {} ({:?}) wrench {}: {}",
-                    d.seed, d.family, d.wrench, d.detail
+                    "  undecided: seed {} ({}) wrench {}: {}",
+                    d.seed, d.case, d.wrench, d.detail
                 );
             }
             for d in r.disagreements.iter().take(50) {
                 println!(
-                    "  seed {} ({:?}) wrench {}: {}",
-                    d.seed, d.family, d.wrench, d.detail
+                    "  seed {} ({}) wrench {}: {}",
+                    d.seed, d.case, d.wrench, d.detail
                 );
             }
             if r.disagreements.is_empty() {

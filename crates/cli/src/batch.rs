@@ -2,10 +2,12 @@
 //! run. Lines are read in blocks, each block solved in parallel (rayon) and written in input order,
 //! so the output streams and memory is bounded by the block whatever the file's length. A line that
 //! is not a valid scenario gets `{"line": i, "error": "..."}` and every other line is still
-//! answered; the exit status is then 2 (1 if a method failed on a valid line).
+//! answered; the exit status is then 2. Where every line is valid but a point was not answered
+//! (unproven or failed; its line is still complete), it is 1.
 
+use crate::Ended;
 use crate::input::{Failure, input, linearization};
-use crate::solve::{self, Output, SolveSpec};
+use crate::solve::{self, Output, SolveSpec, Unanswered};
 use rayon::prelude::*;
 use serde::Serialize;
 use sfc_scenarios::Scenario;
@@ -38,8 +40,9 @@ struct LineError<'a> {
     line: usize,
 }
 
-/// One line's answer: its output line, or the failure that replaced it.
-fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Option<Failure>) {
+/// One line's answer: its output line and the points it did not answer, or the failure that
+/// replaced it.
+fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Result<Unanswered, Failure>) {
     let mut out = Vec::new();
     let result = Scenario::from_json(text)
         .map_err(|e| input(e.to_string()))
@@ -59,11 +62,11 @@ fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Option<Failure>) {
                 }
                 out.extend_from_slice(report.to_string().as_bytes());
                 out.push(b'\n');
-                Ok(())
+                Ok(Unanswered::default())
             }
         });
     match result {
-        Ok(()) => (out, None),
+        Ok(u) => (out, Ok(u)),
         Err(f) => {
             let message = match &f {
                 Failure::Input(m) => m.clone(),
@@ -75,13 +78,89 @@ fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Option<Failure>) {
             })
             .unwrap_or_default();
             line.push(b'\n');
-            (line, Some(f))
+            (line, Err(f))
         }
     }
 }
 
-/// Every line of `file` (or standard input for `-`) through `job`. Returns the exit status: 0, or
-/// 2 if a line was refused, 1 if a method failed on one.
+/// What a batch did not answer: lines refused (bad input) or failed whole, and points not
+/// answered on the lines that were, each with the first one's line number.
+#[derive(Default)]
+struct Tally {
+    refused: usize,
+    first_refused: Option<usize>,
+    failed_lines: usize,
+    points: Unanswered,
+    lines_with_points: usize,
+    first_point_line: Option<usize>,
+    first_failed_line: Option<(usize, String)>,
+}
+
+impl Tally {
+    fn record(&mut self, line: usize, answer: Result<Unanswered, Failure>) {
+        match answer {
+            Ok(u) if u.count() > 0 => {
+                self.lines_with_points += 1;
+                self.first_point_line.get_or_insert(line);
+                self.points.merge(u);
+            }
+            Ok(_) => {}
+            Err(Failure::Input(_)) => {
+                self.refused += 1;
+                self.first_refused.get_or_insert(line);
+            }
+            Err(Failure::Internal(m)) => {
+                self.failed_lines += 1;
+                self.first_failed_line.get_or_insert((line, m));
+            }
+        }
+    }
+
+    /// The exit status and its line: 2 if a line was refused, else 1 if a line failed whole or
+    /// a point was not answered, else 0.
+    fn ended(&self) -> Ended {
+        let points = match (&self.points.first, self.first_point_line) {
+            (Some((i, error)), Some(line)) => Some(format!(
+                "{} in {} line{}; the first: line {line}, wrenches[{i}]: {error}",
+                self.points.counts(),
+                self.lines_with_points,
+                if self.lines_with_points == 1 { "" } else { "s" },
+            )),
+            _ => None,
+        };
+        let failed = self.first_failed_line.as_ref().map(|(line, m)| {
+            format!(
+                "{} line{} failed (the first, line {line}: {m})",
+                self.failed_lines,
+                if self.failed_lines == 1 { "" } else { "s" }
+            )
+        });
+        if let Some(first) = self.first_refused {
+            let mut m = format!(
+                "{} line{} refused, each one's \"error\" says why (the first: line {first})",
+                self.refused,
+                if self.refused == 1 { " was" } else { "s were" }
+            );
+            for more in [failed, points].into_iter().flatten() {
+                m.push_str("; ");
+                m.push_str(&more);
+            }
+            return Ended::with(2, m);
+        }
+        match [failed, points]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join("; ")
+        {
+            m if m.is_empty() => Ended::ok(),
+            m => Ended::with(1, m),
+        }
+    }
+}
+
+/// Every line of `file` (or standard input for `-`) through `job`. Returns how the run ended:
+/// 0, 2 if a line was refused, 1 if a line failed whole or one of its points was not answered.
 pub(crate) fn batch(
     file: &str,
     stdin: &mut dyn Read,
@@ -89,7 +168,7 @@ pub(crate) fn batch(
     job: &Job,
     out: &mut dyn Write,
     progress: bool,
-) -> Result<u8, Failure> {
+) -> Result<Ended, Failure> {
     // The flags are refused before any line is read.
     match job {
         Job::Solve { spec, .. } => spec.validate()?,
@@ -120,7 +199,8 @@ pub(crate) fn batch(
     });
     let block = LINES_PER_THREAD * pool.current_num_threads();
     let mut lines = reader.lines();
-    let (mut number, mut code) = (0usize, 0u8);
+    let mut number = 0usize;
+    let mut tally = Tally::default();
     loop {
         let mut chunk = Vec::with_capacity(block);
         while chunk.len() < block {
@@ -139,20 +219,19 @@ pub(crate) fn batch(
         if chunk.is_empty() {
             break;
         }
-        let answers: Vec<(Vec<u8>, Option<Failure>)> = pool.install(|| {
+        let answers: Vec<(usize, Vec<u8>, Result<Unanswered, Failure>)> = pool.install(|| {
             chunk
                 .par_iter()
-                .map(|(n, text)| answer(job, *n, text))
+                .map(|(n, text)| {
+                    let (bytes, answer) = answer(job, *n, text);
+                    (*n, bytes, answer)
+                })
                 .collect()
         });
-        for (text, failure) in answers {
+        for (n, text, answer) in answers {
             out.write_all(&text)
                 .map_err(|e| Failure::Internal(format!("stdout: {e}")))?;
-            code = match (code, failure) {
-                (_, Some(Failure::Internal(_))) | (1, _) => 1,
-                (_, Some(Failure::Input(_))) => 2,
-                (c, None) => c,
-            };
+            tally.record(n, answer);
         }
         if let Some(b) = &bar {
             b.set_position(number as u64);
@@ -161,5 +240,5 @@ pub(crate) fn batch(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok(code)
+    Ok(tally.ended())
 }

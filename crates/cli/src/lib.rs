@@ -35,7 +35,7 @@ pub use closure::closure_report;
 pub use input::Failure;
 pub use recommend::recommend_report;
 pub use scenario::{FLASK_MODELS, MAX_FLASK_POINTS, flask_json};
-pub use solve::{Method, Output, Point, SendSolver, SolveSpec, Solver};
+pub use solve::{Method, Output, Point, SendSolver, SolveSpec, Solver, Unanswered, Verdict};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
@@ -274,14 +274,49 @@ enum FlaskModel {
     SoftElliptic,
 }
 
-/// Runs the subcommand, writing its output to `out` (the streaming ones as they go). `Ok(code)`:
-/// the exit status of a run that wrote all it had to (a batch with bad lines ends with 2).
+/// How a run that wrote all it had to ended: its exit status and, for a status other than 0,
+/// the line for stderr (how many points or lines were not answered, naming the first).
+pub(crate) struct Ended {
+    code: u8,
+    stderr: Option<String>,
+}
+
+impl Ended {
+    /// Every point answered: 0; else 1 with the count and the first point.
+    pub(crate) fn points(unanswered: &solve::Unanswered) -> Ended {
+        match unanswered.message() {
+            None => Ended::ok(),
+            Some(m) => Ended {
+                code: 1,
+                stderr: Some(m),
+            },
+        }
+    }
+
+    pub(crate) fn ok() -> Ended {
+        Ended {
+            code: 0,
+            stderr: None,
+        }
+    }
+
+    pub(crate) fn with(code: u8, stderr: String) -> Ended {
+        Ended {
+            code,
+            stderr: Some(stderr),
+        }
+    }
+}
+
+/// Runs the subcommand, writing its output to `out` (the streaming ones as they go). `Ok`: a
+/// run that wrote all it had to, and its exit status (1 where a point was unproven or failed,
+/// 2 for a batch with bad lines).
 fn dispatch(
     cli: Cli,
     stdin: &mut dyn Read,
     out: &mut dyn Write,
     progress: bool,
-) -> Result<u8, Failure> {
+) -> Result<Ended, Failure> {
     let text = match cli.command {
         Command::Inspect { file, lin } => inspect::inspect(&file, stdin, lin.j, lin.k)?.to_string(),
         Command::Closure { file, lin } => {
@@ -306,14 +341,14 @@ fn dispatch(
             };
             let spec = flags.spec();
             spec.check()?;
-            match output {
+            let unanswered = match output {
                 Output::Summary => solve::solve_streamed(&file, stdin, &spec, out)?,
                 _ => {
                     let s = input::load(&file, stdin)?;
-                    solve::solve_scenario(&s, &spec, output, None, out)?;
+                    solve::solve_scenario(&s, &spec, output, None, out)?
                 }
-            }
-            return Ok(0);
+            };
+            return Ok(Ended::points(&unanswered));
         }
         Command::Batch(BatchCommand::Solve {
             file,
@@ -346,7 +381,12 @@ fn dispatch(
             };
             recommend::check(tolerance, limits)?;
             let s = input::load(&file, stdin)?;
-            recommend_report(&file, &s.contacts, &s.wrenches, tolerance, exact, limits)?.to_string()
+            let (report, note) =
+                recommend::recommend(&file, &s.contacts, &s.wrenches, tolerance, exact, limits)?;
+            out.write_all(report.to_string().as_bytes())
+                .and_then(|()| out.write_all(b"\n"))
+                .map_err(|e| Failure::Internal(format!("stdout: {e}")))?;
+            return Ok(note.map_or_else(Ended::ok, |m| Ended::with(1, m)));
         }
         Command::Study {
             files,
@@ -386,17 +426,20 @@ fn dispatch(
     out.write_all(text.as_bytes())
         .and_then(|()| out.write_all(b"\n"))
         .map_err(|e| Failure::Internal(format!("stdout: {e}")))?;
-    Ok(0)
+    Ok(Ended::ok())
 }
 
 /// What one invocation of `sfc` produced.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Outcome {
-    /// The exit status: 0 success, 2 bad input (a flag or the file), 1 internal failure.
+    /// The exit status: 0 success, 2 bad input (a flag, the file, a line of a batch), 1 where a
+    /// point was not answered (unproven or failed: the output is still complete) or on an
+    /// internal failure.
     pub code: u8,
-    /// What goes to standard output (JSON, newline-terminated), empty on failure.
+    /// What goes to standard output (JSON, newline-terminated), empty where a flag or the file
+    /// was refused or on an internal failure.
     pub stdout: String,
-    /// What goes to standard error: one line on failure.
+    /// What goes to standard error: one line for any status but 0.
     pub stderr: String,
 }
 
@@ -448,8 +491,8 @@ fn clap_error(e: &clap::Error) -> Outcome {
 
 /// Runs `sfc` with `args` (the first is the program name) and `stdin` for `-`, collecting what it
 /// writes. A refused flag or file, or an internal failure, leaves `stdout` empty (what a streaming
-/// subcommand wrote before the failure is dropped); a batch whose lines were refused keeps every
-/// line's answer (exit status 2).
+/// subcommand wrote before the failure is dropped); a run with unanswered points (exit status 1)
+/// or a batch whose lines were refused (exit status 2) keeps every answer.
 pub fn run<I, T>(args: I, stdin: &mut dyn Read) -> Outcome
 where
     I: IntoIterator<Item = T>,
@@ -499,16 +542,14 @@ where
         Err(e) => return (clap_error(&e), false),
     };
     match dispatch(cli, stdin, stdout, progress) {
-        Ok(code) => (
+        Ok(ended) => (
             Outcome {
-                code,
+                code: ended.code,
                 stdout: String::new(),
-                stderr: if code == 0 {
-                    String::new()
-                } else {
-                    "error: some lines were not answered; each one's \"error\" says why\n"
-                        .to_string()
-                },
+                stderr: ended
+                    .stderr
+                    .map(|m| format!("error: {}\n", one_line(&m)))
+                    .unwrap_or_default(),
             },
             true,
         ),

@@ -6,8 +6,9 @@ use sfc_core::{Contact, Wrench};
 use sfc_study::certify::{CertifyError, Limits};
 
 /// The report of `sfc recommend`: the cheapest cell whose certified gap (with `exact`, whose true
-/// excess over the exact SOCP) is at most `tolerance` on every wrench. `file` names the input in
-/// messages.
+/// excess over the exact SOCP) is at most `tolerance` on every wrench it could judge
+/// (`unanswered` counts the others, `first_unanswered` names the first). `file` names the input
+/// in messages.
 pub fn recommend_report(
     file: &str,
     contacts: &[Contact],
@@ -16,6 +17,18 @@ pub fn recommend_report(
     exact: bool,
     limits: Limits,
 ) -> Result<Value, Failure> {
+    recommend(file, contacts, wrenches, tolerance, exact, limits).map(|(v, _)| v)
+}
+
+/// [`recommend_report`], and the line for stderr where the cell left wrenches unjudged.
+pub(crate) fn recommend(
+    file: &str,
+    contacts: &[Contact],
+    wrenches: &[Wrench],
+    tolerance: f64,
+    exact: bool,
+    limits: Limits,
+) -> Result<(Value, Option<String>), Failure> {
     check(tolerance, limits)?;
     if wrenches.is_empty() {
         return Err(input(format!(
@@ -39,6 +52,8 @@ pub fn recommend_report(
         "cells_tried": r.cells_tried,
         "tolerance": tolerance,
         "judged_by": if exact { "excess" } else { "gap" },
+        "unanswered": c.unanswered.count,
+        "first_unanswered": c.unanswered.first.as_ref().map(|(i, e)| json!({"wrench": i, "error": e})),
     });
     if let (true, Some(obj)) = (exact, out.as_object_mut()) {
         obj.insert(
@@ -46,7 +61,14 @@ pub fn recommend_report(
             json!(c.excess_max.filter(|e| e.is_finite())),
         );
     }
-    Ok(out)
+    let note = c.unanswered.first.as_ref().map(|(i, e)| {
+        format!(
+            "{} of {} wrenches could not be judged and were left out; the first: wrenches[{i}]: {e}",
+            c.unanswered.count,
+            wrenches.len()
+        )
+    });
+    Ok((out, note))
 }
 
 /// The flags, refused before the file is read.

@@ -9,6 +9,7 @@ use serde::Serialize;
 use sfc_core::{Contact, ContactForce, DistributeError, Distribution, Distributor, Wrench};
 use sfc_polar::{Polar, Step4};
 use sfc_scenarios::Scenario;
+use sfc_socp::ExactProof;
 use std::io::Write;
 use std::time::Instant;
 
@@ -95,27 +96,164 @@ impl SolveSpec {
 /// The bracket of one point: `s_lower` from the circumscribed cones (`None` where they cannot
 /// balance the wrench either) and the certified gap `s / s_lower - 1` (`None` where the wrench
 /// is certified infeasible).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Bracket {
     /// A lower bound on the exact least `s`.
     pub s_lower: Option<f64>,
     /// A bound on the relative excess over the exact optimum; infinite where the inscribed cones
     /// cannot balance what the circumscribed ones can.
     pub gap: Option<f64>,
+    /// Why the circumscribed cones gave no verdict (their method unproven or failed): then
+    /// neither `s_lower` nor `gap` is known.
+    pub error: Option<String>,
+}
+
+/// What the method decided for one wrench: each point of `sfc solve` has one of four statuses,
+/// and none stops the points after it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// The least-`s` forces.
+    Optimal(Distribution),
+    /// The wrench cannot be balanced, with the point `u` of the polar set that proves it
+    /// (docs/equations.md, "What infeasible promises").
+    Infeasible {
+        /// The certificate.
+        certificate: Wrench,
+    },
+    /// The method can decide neither way: no forces, and no certificate that they do not exist.
+    Unproven {
+        /// What the method said.
+        error: String,
+    },
+    /// The method failed numerically on this wrench (no convergence, a non-finite number).
+    Failed {
+        /// What the method said.
+        error: String,
+    },
+}
+
+impl Verdict {
+    /// The word `sfc solve` prints: `optimal`, `infeasible`, `unproven` or `failed`.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Verdict::Optimal(_) => "optimal",
+            Verdict::Infeasible { .. } => "infeasible",
+            Verdict::Unproven { .. } => "unproven",
+            Verdict::Failed { .. } => "failed",
+        }
+    }
+
+    /// Whether the point is answered (optimal, or infeasible with its certificate).
+    pub fn answered(&self) -> bool {
+        matches!(self, Verdict::Optimal(_) | Verdict::Infeasible { .. })
+    }
+
+    /// The method's message for an unproven or failed point.
+    pub fn error(&self) -> Option<&str> {
+        match self {
+            Verdict::Unproven { error } | Verdict::Failed { error } => Some(error),
+            _ => None,
+        }
+    }
+
+    /// The forces, for an optimal point.
+    pub fn distribution(&self) -> Option<&Distribution> {
+        match self {
+            Verdict::Optimal(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// A method's result as a verdict; an answer with a non-finite number fails (`method`
+    /// names the method in the message).
+    pub fn of(result: Result<Distribution, DistributeError>, method: &str) -> Verdict {
+        match result {
+            Ok(d) if d.s.is_finite() && d.forces.iter().flatten().all(|x| x.is_finite()) => {
+                Verdict::Optimal(d)
+            }
+            Ok(_) => Verdict::Failed {
+                error: format!("{method} returned a non-finite number"),
+            },
+            Err(DistributeError::Infeasible { certificate }) => Verdict::Infeasible { certificate },
+            Err(e @ DistributeError::Unproven { .. }) => Verdict::Unproven {
+                error: e.to_string(),
+            },
+            Err(e) => Verdict::Failed {
+                error: e.to_string(),
+            },
+        }
+    }
 }
 
 /// One wrench's answer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
-    /// The forces and `s`, or `None` where the wrench cannot be balanced.
-    pub answer: Option<Distribution>,
-    /// Where the wrench cannot be balanced: the point `u` of the polar set that proves it, if the
-    /// method found one (README.md, "What infeasible promises").
-    pub certificate: Option<Wrench>,
+    /// What the method decided.
+    pub verdict: Verdict,
     /// The method's own time for this wrench (ns), the bracket's second solve excluded.
     pub time_ns: f64,
     /// With [`SolveSpec::bracket`].
     pub bracket: Option<Bracket>,
+}
+
+/// The points of a run that were not answered: how many of each status, and the first one
+/// (its wrench's index and message), for the exit status and its line on stderr.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Unanswered {
+    /// Points `unproven`.
+    pub unproven: usize,
+    /// Points `failed`.
+    pub failed: usize,
+    /// The first such point: its index and the method's message.
+    pub first: Option<(usize, String)>,
+}
+
+impl Unanswered {
+    /// Counts point `i` if it is not answered.
+    pub fn record(&mut self, i: usize, v: &Verdict) {
+        match v {
+            Verdict::Unproven { .. } => self.unproven += 1,
+            Verdict::Failed { .. } => self.failed += 1,
+            _ => return,
+        }
+        if self.first.is_none() {
+            self.first = v.error().map(|e| (i, e.to_string()));
+        }
+    }
+
+    /// Points not answered.
+    pub fn count(&self) -> usize {
+        self.unproven + self.failed
+    }
+
+    /// Adds another run's counts (its first point kept only if this has none).
+    pub fn merge(&mut self, other: Unanswered) {
+        self.unproven += other.unproven;
+        self.failed += other.failed;
+        if self.first.is_none() {
+            self.first = other.first;
+        }
+    }
+
+    /// `N points not answered (U unproven, F failed)`.
+    pub fn counts(&self) -> String {
+        format!(
+            "{} point{} not answered ({} unproven, {} failed)",
+            self.count(),
+            if self.count() == 1 { "" } else { "s" },
+            self.unproven,
+            self.failed
+        )
+    }
+
+    /// The line on stderr, `None` if every point was answered.
+    pub fn message(&self) -> Option<String> {
+        let (i, error) = self.first.as_ref()?;
+        Some(format!(
+            "{}; the first: wrenches[{i}]: {error}",
+            self.counts()
+        ))
+    }
 }
 
 /// A method built once for a grasp, asked for one wrench after another. `D` is the kind of method
@@ -135,8 +273,8 @@ pub type SendSolver = Solver<dyn Distributor + Send>;
 pub trait MethodObject: Distributor {
     /// Whether the method object may move between threads.
     const MOVABLE: bool;
-    /// The polar method, boxed.
-    fn polar(p: Polar) -> Box<Self>;
+    /// The polar method (with the exact problem's proof lent), boxed.
+    fn polar(p: ExactProof<Polar>) -> Box<Self>;
     /// An l1lp backend by name (`None`: not compiled in, or not of this kind).
     fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>>;
     /// A socp backend by name.
@@ -149,11 +287,12 @@ pub trait MethodObject: Distributor {
 
 impl MethodObject for dyn Distributor {
     const MOVABLE: bool = false;
-    fn polar(p: Polar) -> Box<Self> {
+    fn polar(p: ExactProof<Polar>) -> Box<Self> {
         Box::new(p)
     }
     fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_l1lp::backend(name, g)
+        sfc_l1lp::backend(name, g.clone())
+            .map(|r| r.map(|b| Box::new(ExactProof::new(b, g)) as Box<Self>))
     }
     fn socp(
         name: &str,
@@ -166,11 +305,12 @@ impl MethodObject for dyn Distributor {
 
 impl MethodObject for dyn Distributor + Send {
     const MOVABLE: bool = true;
-    fn polar(p: Polar) -> Box<Self> {
+    fn polar(p: ExactProof<Polar>) -> Box<Self> {
         Box::new(p)
     }
     fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_l1lp::backend_send(name, g)
+        sfc_l1lp::backend_send(name, g.clone())
+            .map(|r| r.map(|b| Box::new(ExactProof::new(b, g)) as Box<Self>))
     }
     fn socp(
         name: &str,
@@ -232,7 +372,8 @@ impl<D: MethodObject + ?Sized> Solver<D> {
                 } else {
                     Step4::Corrected
                 };
-                D::polar(Polar::new(g).step4(step4).warm_start(spec.warm))
+                let polar = Polar::new(g.clone()).step4(step4).warm_start(spec.warm);
+                D::polar(ExactProof::new(polar, g))
             }
             Method::L1lp => {
                 let name = spec.backend.as_deref().unwrap_or("microlp");
@@ -264,59 +405,43 @@ impl<D: MethodObject + ?Sized> Solver<D> {
         self.method.name()
     }
 
-    /// The answer for wrench `i`, `w`: forces, or "cannot be balanced" with its certificate. A
-    /// method's failure (no convergence, a non-finite number) is an internal failure naming the
-    /// wrench.
-    pub fn point(&mut self, i: usize, w: &Wrench) -> Result<Point, Failure> {
+    /// The answer for the wrench `w`: forces, "cannot be balanced" with its certificate, or
+    /// why neither (unproven, failed). Never an error: a point the method cannot answer does
+    /// not stop the ones after it.
+    pub fn point(&mut self, w: &Wrench) -> Point {
         let start = Instant::now();
         let result = self.method.distribute(w);
         let time_ns = start.elapsed().as_nanos() as f64;
-        let answer = match result {
-            Ok(d) if d.s.is_finite() && d.forces.iter().flatten().all(|x| x.is_finite()) => Some(d),
-            Ok(_) => {
-                return Err(Failure::Internal(format!(
-                    "wrenches[{i}]: {} returned a non-finite number",
-                    self.method.name()
-                )));
+        let verdict = Verdict::of(result, self.method.name());
+        let upper = verdict.distribution().map(|d| d.s);
+        let bracket = self.outer.as_mut().map(|outer| {
+            let (s_lower, error) = match outer.distribute(w) {
+                Ok(d) => (Some(d.s), None),
+                Err(DistributeError::Infeasible { .. }) => (None, None),
+                Err(e) => (None, Some(format!("circumscribed cones: {e}"))),
+            };
+            // s_lower <= s always (round-off could put them a hair apart the wrong way).
+            let s_lower = match (s_lower, upper) {
+                (Some(lo), Some(s)) => Some(lo.min(s)),
+                (lo, _) => lo,
+            };
+            let gap = match (upper, s_lower) {
+                (Some(s), Some(lo)) => Some(sfc_polar::gap(s, lo)),
+                // Infinite (the inscribed cones cannot balance what the outer ones can),
+                // certified infeasible, or not known: no number.
+                _ => None,
+            };
+            Bracket {
+                s_lower,
+                gap,
+                error,
             }
-            Err(DistributeError::Infeasible) => None,
-            Err(e) => return Err(Failure::Internal(format!("wrenches[{i}]: {e}"))),
-        };
-        let certificate = match answer {
-            None => self.method.certificate(),
-            Some(_) => None,
-        };
-        let upper = answer.as_ref().map(|d| d.s);
-        let bracket = match self.outer.as_mut() {
-            None => None,
-            Some(outer) => {
-                let s_lower = match outer.distribute(w) {
-                    Ok(d) => Some(d.s),
-                    Err(DistributeError::Infeasible) => None,
-                    Err(e) => {
-                        return Err(Failure::Internal(format!("wrenches[{i}]: outer: {e}")));
-                    }
-                };
-                // s_lower <= s always (round-off could put them a hair apart the wrong way).
-                let s_lower = match (s_lower, upper) {
-                    (Some(lo), Some(s)) => Some(lo.min(s)),
-                    (lo, _) => lo,
-                };
-                let gap = match (upper, s_lower) {
-                    (Some(s), Some(lo)) => Some(sfc_polar::gap(s, lo)),
-                    // Infinite (the inscribed cones cannot balance what the outer ones can), or
-                    // certified infeasible: no number.
-                    _ => None,
-                };
-                Some(Bracket { s_lower, gap })
-            }
-        };
-        Ok(Point {
-            answer,
-            certificate,
+        });
+        Point {
+            verdict,
             time_ns,
             bracket,
-        })
+        }
     }
 }
 
@@ -356,9 +481,26 @@ struct OptimalRecord<'a> {
 
 #[derive(Serialize)]
 struct InfeasibleRecord {
-    /// The point `u` of the polar set that proves it (null where the method found none: README.md,
-    /// "What infeasible promises").
-    certificate: Option<[f64; 6]>,
+    /// The point `u` of the polar set that proves it (docs/equations.md, "What infeasible
+    /// promises").
+    certificate: [f64; 6],
+    forces: [ContactForce; 0],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    i: Option<usize>,
+    s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    s_lower: Option<Option<f64>>,
+    status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    t: Option<f64>,
+}
+
+/// A point the method could not answer: `unproven` or `failed`, with the method's message.
+#[derive(Serialize)]
+struct UnansweredRecord<'a> {
+    error: &'a str,
     forces: [ContactForce; 0],
     #[serde(skip_serializing_if = "Option::is_none")]
     gap: Option<Option<f64>>,
@@ -375,6 +517,7 @@ struct InfeasibleRecord {
 /// `sfc solve --summary`.
 #[derive(Serialize)]
 struct SummaryRecord<'a> {
+    failed: usize,
     gap_max: Option<f64>,
     infeasible: usize,
     j: usize,
@@ -387,6 +530,7 @@ struct SummaryRecord<'a> {
     s_sum: f64,
     time_median_ns: f64,
     time_total_ns: f64,
+    unproven: usize,
 }
 
 fn written(e: std::io::Error) -> Failure {
@@ -407,10 +551,11 @@ fn point_json(
     i: Option<usize>,
     t: Option<f64>,
 ) -> Result<(), Failure> {
-    let gap = p.bracket.map(|b| b.gap.filter(|v| v.is_finite()));
-    let s_lower = p.bracket.map(|b| b.s_lower);
-    match &p.answer {
-        Some(d) => json_to(
+    let gap = p.bracket.as_ref().map(|b| b.gap.filter(|v| v.is_finite()));
+    let s_lower = p.bracket.as_ref().map(|b| b.s_lower);
+    let status = p.verdict.status();
+    match &p.verdict {
+        Verdict::Optimal(d) => json_to(
             out,
             &OptimalRecord {
                 forces: &d.forces,
@@ -420,21 +565,34 @@ fn point_json(
                 pivots: d.counters.pivots,
                 s: d.s,
                 s_lower,
-                status: "optimal",
+                status,
                 step4_corrections: d.counters.step4_corrections,
                 t,
             },
         ),
-        None => json_to(
+        Verdict::Infeasible { certificate } => json_to(
             out,
             &InfeasibleRecord {
-                certificate: p.certificate.map(|u| u.into()),
+                certificate: (*certificate).into(),
                 forces: [],
                 gap,
                 i,
                 s: None,
                 s_lower,
-                status: "infeasible",
+                status,
+                t,
+            },
+        ),
+        Verdict::Unproven { error } | Verdict::Failed { error } => json_to(
+            out,
+            &UnansweredRecord {
+                error,
+                forces: [],
+                gap,
+                i,
+                s: None,
+                s_lower,
+                status,
                 t,
             },
         ),
@@ -449,6 +607,12 @@ fn csv_number(out: &mut Vec<u8>, x: Option<f64>) -> Result<(), Failure> {
     }
 }
 
+/// A CSV text field, quoted (RFC 4180: a quote doubled), on one line.
+fn csv_text(out: &mut Vec<u8>, text: &str) -> Result<(), Failure> {
+    let one_line = text.replace(['\n', '\r'], " ");
+    write!(out, "\"{}\"", one_line.replace('"', "\"\"")).map_err(written)
+}
+
 fn csv_header(out: &mut Vec<u8>, contacts: usize, bracket: bool) -> Result<(), Failure> {
     let mut h = String::from("i,t,status,s,pivots,iterations,step4_corrections");
     for c in 0..contacts {
@@ -459,7 +623,7 @@ fn csv_header(out: &mut Vec<u8>, contacts: usize, bracket: bool) -> Result<(), F
     if bracket {
         h.push_str(",s_lower,gap");
     }
-    h.push('\n');
+    h.push_str(",error\n");
     out.write_all(h.as_bytes()).map_err(written)
 }
 
@@ -472,8 +636,8 @@ fn point_csv(
 ) -> Result<(), Failure> {
     write!(out, "{i},").map_err(written)?;
     csv_number(out, t)?;
-    match &p.answer {
-        Some(d) => {
+    match &p.verdict {
+        Verdict::Optimal(d) => {
             out.write_all(b",optimal,").map_err(written)?;
             csv_number(out, Some(d.s))?;
             let c = d.counters;
@@ -490,18 +654,22 @@ fn point_csv(
                 }
             }
         }
-        None => {
-            out.write_all(b",infeasible,,,,").map_err(written)?;
+        other => {
+            write!(out, ",{},,,,", other.status()).map_err(written)?;
             for _ in 0..contacts * 4 {
                 out.write_all(b",").map_err(written)?;
             }
         }
     }
-    if let Some(b) = p.bracket {
+    if let Some(b) = &p.bracket {
         out.write_all(b",").map_err(written)?;
         csv_number(out, b.s_lower)?;
         out.write_all(b",").map_err(written)?;
         csv_number(out, b.gap)?;
+    }
+    out.write_all(b",").map_err(written)?;
+    if let Some(e) = p.verdict.error() {
+        csv_text(out, e)?;
     }
     out.write_all(b"\n").map_err(written)
 }
@@ -513,14 +681,15 @@ const POINTS_BLOCK: usize = 512;
 
 /// `sfc solve` on a loaded scenario, written to `out` as it solves: nothing per point is kept
 /// beyond the solver's time (for the summary's median). `line` adds `"line"` to the document or
-/// summary (`sfc batch solve`).
+/// summary (`sfc batch solve`). Every point is written, whatever its status; what comes back is
+/// the points that were not answered (for the exit status).
 pub(crate) fn solve_scenario(
     s: &Scenario,
     spec: &SolveSpec,
     output: Output,
     line: Option<usize>,
     out: &mut dyn Write,
-) -> Result<(), Failure> {
+) -> Result<Unanswered, Failure> {
     let mut solver: Solver = Solver::new(&s.contacts, spec)?;
     let m = s.contacts.len();
     let time = |i: usize| s.times.as_ref().map(|t| t[i]);
@@ -566,35 +735,42 @@ pub(crate) fn solve_scenario(
         }
     }
     out.write_all(&head).map_err(written)?;
-    write_points(&mut solver, &s.wrenches, &point, out)?;
+    let unanswered = write_points(&mut solver, &s.wrenches, &point, out)?;
     if output == Output::Json {
         out.write_all(b"]}\n").map_err(written)?;
     }
-    Ok(())
+    Ok(unanswered)
 }
 
 /// Solves `wrenches` one after another and writes each point as `point` formats it, in order. A
 /// long trajectory's points are formatted on a second thread while the next ones are solved
 /// (formatting a point's numbers costs about what solving it does); the written bytes are the
-/// same. A failure of the method stops the solving; what was solved before it is written.
+/// same. Only a failure to write stops it.
 fn write_points(
     solver: &mut Solver,
     wrenches: &[Wrench],
     point: &(impl Fn(&mut Vec<u8>, usize, &Point) -> Result<(), Failure> + Sync),
     out: &mut dyn Write,
-) -> Result<(), Failure> {
+) -> Result<Unanswered, Failure> {
+    let mut unanswered = Unanswered::default();
+    let mut solve = |i: usize, w: &Wrench| {
+        let p = solver.point(w);
+        unanswered.record(i, &p.verdict);
+        p
+    };
     if wrenches.len() <= PARALLEL_POINTS {
         // Points are formatted into this buffer and handed to `out` in blocks: formatting
         // straight into a `dyn Write` costs a call per number.
         let mut buf: Vec<u8> = Vec::with_capacity(2 * BLOCK);
         for (i, w) in wrenches.iter().enumerate() {
-            point(&mut buf, i, &solver.point(i, w)?)?;
+            point(&mut buf, i, &solve(i, w))?;
             if buf.len() >= BLOCK {
                 out.write_all(&buf).map_err(written)?;
                 buf.clear();
             }
         }
-        return out.write_all(&buf).map_err(written);
+        out.write_all(&buf).map_err(written)?;
+        return Ok(unanswered);
     }
     // Blocks of solved points go to the formatting thread, their bytes come back to be written
     // here (`out` stays on this thread); at most `AHEAD` blocks are in flight.
@@ -622,15 +798,8 @@ fn write_points(
             out.write_all(&bytes).map_err(written)
         };
         let mut block = Vec::with_capacity(POINTS_BLOCK);
-        let mut failure = None;
         for (i, w) in wrenches.iter().enumerate() {
-            match solver.point(i, w) {
-                Ok(p) => block.push((i, p)),
-                Err(e) => {
-                    failure = Some(e);
-                    break;
-                }
-            }
+            block.push((i, solve(i, w)));
             if block.len() == POINTS_BLOCK {
                 let full = std::mem::replace(&mut block, Vec::with_capacity(POINTS_BLOCK));
                 if points.send(full).is_err() {
@@ -654,32 +823,35 @@ fn write_points(
         for _ in 0..in_flight {
             write(to_write.recv().ok())?;
         }
-        failure.map_or(Ok(()), Err)
-    })
+        Ok(())
+    })?;
+    Ok(unanswered)
 }
 
 /// `sfc solve --summary` on the wrenches as they come (read while they are solved: see
-/// [`solve_streamed`]): the counts, `s`'s sum and the solver's times, nothing per point kept but
-/// its time (for the median).
+/// [`solve_streamed`]): the counts of each status, `s`'s sum and the solver's times, nothing per
+/// point kept but its time (for the median).
 fn summarize(
     solver: &mut Solver,
     wrenches: &mut dyn Iterator<Item = Wrench>,
     spec: &SolveSpec,
     line: Option<usize>,
     out: &mut dyn Write,
-) -> Result<(), Failure> {
+) -> Result<Unanswered, Failure> {
     let mut gap_max: Option<f64> = None;
     let mut times_ns = Vec::with_capacity(wrenches.size_hint().0);
     let (mut optimal, mut infeasible, mut s_sum) = (0usize, 0usize, 0.0);
+    let mut unanswered = Unanswered::default();
     for (i, w) in wrenches.enumerate() {
-        let p = solver.point(i, &w)?;
+        let p = solver.point(&w);
         times_ns.push(p.time_ns);
-        match &p.answer {
-            Some(d) => {
+        match &p.verdict {
+            Verdict::Optimal(d) => {
                 optimal += 1;
                 s_sum += d.s;
             }
-            None => infeasible += 1,
+            Verdict::Infeasible { .. } => infeasible += 1,
+            other => unanswered.record(i, other),
         }
         if let Some(g) = p.bracket.and_then(|b| b.gap) {
             gap_max = Some(gap_max.map_or(g, |m: f64| m.max(g)));
@@ -696,6 +868,7 @@ fn summarize(
     json_to(
         &mut buf,
         &SummaryRecord {
+            failed: unanswered.failed,
             gap_max: gap_max.filter(|g| g.is_finite()),
             infeasible,
             j: spec.j,
@@ -707,10 +880,12 @@ fn summarize(
             s_sum,
             time_median_ns: median,
             time_total_ns,
+            unproven: unanswered.unproven,
         },
     )?;
     buf.push(b'\n');
-    out.write_all(&buf).map_err(written)
+    out.write_all(&buf).map_err(written)?;
+    Ok(unanswered)
 }
 
 /// `sfc solve --summary` on the scenario file `file` (standard input for `-`): the wrenches are
@@ -723,7 +898,7 @@ pub(crate) fn solve_streamed(
     stdin: &mut dyn std::io::Read,
     spec: &SolveSpec,
     out: &mut dyn Write,
-) -> Result<(), Failure> {
+) -> Result<Unanswered, Failure> {
     let mut buf = Vec::new();
     let mut summary =
         |_: &str, contacts: &[Contact], wrenches: &mut dyn Iterator<Item = Wrench>| {
@@ -738,6 +913,7 @@ pub(crate) fn solve_streamed(
         let f = std::fs::File::open(file).map_err(|e| input(format!("{file}: {e}")))?;
         Scenario::stream(f, &mut summary)
     };
-    answer.map_err(|e| input(format!("{file}: {e}")))??;
-    out.write_all(&buf).map_err(written)
+    let unanswered = answer.map_err(|e| input(format!("{file}: {e}")))??;
+    out.write_all(&buf).map_err(written)?;
+    Ok(unanswered)
 }

@@ -49,7 +49,7 @@ fn rows() -> Vec<Row> {
         assert_eq!(words.next(), Some("sfc"), "{line}");
         let args = words
             .map(|w| {
-                if w.starts_with("bad-input/") {
+                if w.starts_with("bad-input/") || w.starts_with("cases/") {
                     fixtures.join(w).to_string_lossy().into_owned()
                 } else {
                     w.to_string()

@@ -844,3 +844,201 @@ fn study_with_j_and_k_lists_and_a_grasp_database() {
         assert!(out.join(name).exists(), "{name}");
     }
 }
+
+/// The grasp of `tests/cases/undecidable.json` (docs/bad-input.md, "Points a method cannot
+/// answer"): its second wrench no method can decide.
+fn undecidable() -> String {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/undecidable.json");
+    std::fs::read_to_string(path).expect("the case file")
+}
+
+/// Exit status 1, one line on stderr naming the first point not answered.
+fn not_answered(out: &Output, method: &str) -> String {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("1 point not answered (1 unproven, 0 failed); the first: wrenches[1]")
+            && err.contains(method),
+        "{err}"
+    );
+    String::from_utf8(out.stdout.clone()).expect("utf-8")
+}
+
+/// An undecidable wrench between two ordinary ones: in every format, three points, the middle
+/// one `unproven` with the method's message, the other two answered as they are alone; exit
+/// status 1; the JSON parses.
+#[test]
+fn an_undecidable_wrench_costs_no_other_point_its_answer() {
+    let file = undecidable();
+    let scenario: Value = serde_json::from_str(&file).expect("JSON");
+    for (method, backend) in [
+        ("polar", None),
+        ("l1lp", None),
+        ("l1lp", Some("clarabel")),
+        ("socp", None),
+        ("socp", Some("clarabel")),
+    ] {
+        let mut args = vec!["solve", "-", "--method", method];
+        if let Some(b) = backend {
+            args.extend(["--backend", b]);
+        }
+        let name = match (method, backend) {
+            ("l1lp", None) => "l1lp-microlp".to_string(),
+            ("socp", Some(b)) => format!("socp-{b}"),
+            (m, Some(b)) => format!("{m}-{b}"),
+            (m, None) => m.to_string(),
+        };
+        let doc: Value = serde_json::from_str(&not_answered(&sfc(&args, Some(&file)), &name))
+            .expect("the document is complete JSON");
+        let points = doc["points"].as_array().expect("points");
+        assert_eq!(points.len(), 3, "{name}");
+        let statuses: Vec<&str> = points
+            .iter()
+            .map(|p| p["status"].as_str().expect("a status"))
+            .collect();
+        assert_eq!(statuses, ["optimal", "unproven", "optimal"], "{name}");
+        assert!(points[1]["s"].is_null() && points[1]["forces"] == serde_json::json!([]));
+        assert!(
+            points[1]["error"]
+                .as_str()
+                .expect("an error")
+                .starts_with(&name),
+            "{name}"
+        );
+        assert!(
+            (points[0]["s"].as_f64().expect("s") - 1.0).abs() < 1e-9,
+            "{name}"
+        );
+        assert_eq!(points[2]["s"].as_f64(), Some(0.0), "{name}");
+        // Each answered point is what that wrench alone gets.
+        for i in [0, 2] {
+            let mut alone = scenario.clone();
+            alone["wrenches"] = serde_json::json!([scenario["wrenches"][i]]);
+            let one = json(&sfc(&args, Some(&alone.to_string())));
+            assert_eq!(one["points"][0], points[i], "{name} wrench {i}");
+        }
+        let jsonl = not_answered(
+            &sfc(&[&args[..], &["--format", "jsonl"]].concat(), Some(&file)),
+            &name,
+        );
+        let lines: Vec<Value> = jsonl
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("JSON"))
+            .collect();
+        assert_eq!(lines.len(), 3);
+        assert_eq!(lines[1]["status"], "unproven");
+        assert_eq!(lines[2]["i"], 2);
+        let csv = not_answered(
+            &sfc(&[&args[..], &["--format", "csv"]].concat(), Some(&file)),
+            &name,
+        );
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), 4, "{csv}");
+        assert!(rows[0].ends_with(",error"), "{}", rows[0]);
+        assert!(
+            rows[2].starts_with("1,,unproven,") && rows[2].ends_with('"'),
+            "{}",
+            rows[2]
+        );
+        assert!(rows[3].starts_with("2,,optimal,0.0,"), "{}", rows[3]);
+        let summary: Value = serde_json::from_str(&not_answered(
+            &sfc(&[&args[..], &["--summary"]].concat(), Some(&file)),
+            &name,
+        ))
+        .expect("JSON");
+        assert_eq!(
+            (
+                &summary["points"],
+                &summary["optimal"],
+                &summary["infeasible"],
+                &summary["unproven"],
+                &summary["failed"]
+            ),
+            (
+                &serde_json::json!(3),
+                &serde_json::json!(2),
+                &serde_json::json!(0),
+                &serde_json::json!(1),
+                &serde_json::json!(0)
+            ),
+            "{name}"
+        );
+    }
+}
+
+/// The same in a batch, and in a trajectory long enough to be formatted on a second thread:
+/// every line and every point is written.
+#[test]
+fn an_undecidable_wrench_in_a_batch_and_a_long_trajectory() {
+    let file = undecidable();
+    let scenario: Value = serde_json::from_str(&file).expect("JSON");
+    let good: Value = serde_json::from_str(&flask_file("3")).expect("JSON");
+    let db = write_temp(
+        "undecidable.jsonl",
+        &format!("{}\n{}\n{}\n", good, scenario, good),
+    );
+    for threads in ["1", "2"] {
+        let out = sfc(
+            &[
+                "batch",
+                "solve",
+                db.to_str().expect("a path"),
+                "--method",
+                "polar",
+                "--threads",
+                threads,
+            ],
+            None,
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("in 1 line; the first: line 2, wrenches[1]: polar"),
+            "{err}"
+        );
+        let lines: Vec<Value> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("JSON"))
+            .collect();
+        assert_eq!(lines.len(), 3);
+        assert_eq!(lines[1]["points"][1]["status"], "unproven");
+        assert_eq!(lines[1]["points"].as_array().map(Vec::len), Some(3));
+        assert_eq!(lines[2]["points"].as_array().map(Vec::len), Some(3));
+    }
+    // 6000 points, the undecidable one at 4500: the formatting thread's path.
+    let mut long = scenario.clone();
+    let mut wrenches = vec![scenario["wrenches"][0].clone(); 6000];
+    wrenches[4500] = scenario["wrenches"][1].clone();
+    long["wrenches"] = Value::Array(wrenches);
+    for format in ["json", "jsonl"] {
+        let out = sfc(
+            &["solve", "-", "--method", "polar", "--format", format],
+            Some(&long.to_string()),
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("wrenches[4500]"), "{err}");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let statuses: Vec<String> = if format == "json" {
+            let doc: Value = serde_json::from_str(&text).expect("complete JSON");
+            doc["points"]
+                .as_array()
+                .expect("points")
+                .iter()
+                .map(|p| p["status"].to_string())
+                .collect()
+        } else {
+            text.lines()
+                .map(|l| serde_json::from_str::<Value>(l).expect("JSON")["status"].to_string())
+                .collect()
+        };
+        assert_eq!(statuses.len(), 6000);
+        assert_eq!(
+            statuses.iter().filter(|s| *s == "\"optimal\"").count(),
+            5999
+        );
+        assert_eq!(statuses[4500], "\"unproven\"");
+    }
+}

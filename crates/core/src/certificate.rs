@@ -142,8 +142,10 @@ fn scaled_out(
 /// set (22); then the ray that nonnegative least squares finds, `r = D (c - W lambda)` at the
 /// least distance of `c = -w_ext` from the cone of the primitive wrenches (moment rows scaled by
 /// the characteristic length `D`): optimality of `lambda` gives `w_ij^T r <= 0` for every column
-/// and `-w_ext^T r = |c - W lambda|^2 > 0` (in the scaled rows). `None` if none certifies: the
-/// method must then not say "cannot be balanced".
+/// and `-w_ext^T r = |c - W lambda|^2 > 0` (in the scaled rows); last that ray recomputed to
+/// keep its digits and pushed into the polar set off NNLS's support (see `pushed_ray`), for
+/// wrenches just outside the cone whose rays are short beside the columns' round-off. `None` if
+/// none certifies: the method must then not say "cannot be balanced".
 pub fn linearized_certificate(grasp: &Grasp, w_ext: &Wrench, hints: &[Wrench]) -> Option<Wrench> {
     let contacts = grasp.contacts();
     let limit = MAX_AMPLIFICATION * wrench_size(contacts, w_ext);
@@ -175,20 +177,49 @@ pub fn linearized_certificate(grasp: &Grasp, w_ext: &Wrench, hints: &[Wrench]) -
         (c[i] - wl) * d(i)
     });
     accept(&r).or_else(|| {
-        // The ray again, orthogonal to the span of NNLS's support to round-off: the residual of
-        // the unconstrained least squares on those columns (NNLS stops when no column improves
-        // the residual by round-off of |c|, which leaves a short ray's loads well above its own
-        // round-off).
         let support: Vec<usize> = (0..cols.len()).filter(|&j| sol.x[j] > 0.0).collect();
-        if support.is_empty() {
-            return None;
-        }
-        let a = nalgebra::DMatrix::from_fn(6, support.len(), |i, k| cols[support[k]][i]);
-        let b = nalgebra::DVector::from_column_slice(&c);
-        let x = a.clone().svd(true, true).solve(&b, 1e-14).ok()?;
-        let res = b - a * x;
-        accept(&Wrench::from_fn(|i, _| res[i] * d(i)))
+        let u = pushed_ray(&cols, &c, &support, limit)?;
+        accept(&Wrench::from_fn(|i, _| u[i] * d(i)))
     })
+}
+
+/// The least-distance ray again, computed so that its loads on NNLS's support keep their
+/// digits, and pushed into the polar set: `u = t r - mu z` in the scaled rows. `r` is the part
+/// of `c` orthogonal to the support's columns `W_S`, from a Householder factorization
+/// `W_S = Q R` (`r = c - Q Q^T c`, accurate to round-off of `|c|`, where `c - W_S lambda` loses
+/// the digits of `|W_S| |lambda|`); `t` scales its objective `c^T r = |r|^2` to twice the
+/// `limit`. Scaled that far, the round-off left in `w_j^T r` on the support (columns of
+/// many decades, where `|w_j| |c|` dwarfs `|r|^2`) can still exceed 1, so `z`, the least-norm
+/// point with `W_S^T z = 1`, is subtracted `mu` times, `mu` twice the largest such load: the
+/// support's loads become negative, and the objective loses `mu c^T z = mu 1^T lambda_S`,
+/// nothing beside the limit. `None` where the support's columns are dependent (no such `z`):
+/// the plain ray has been tried already.
+fn pushed_ray(cols: &[Vec<f64>], c: &[f64], support: &[usize], limit: f64) -> Option<Wrench> {
+    let b = nalgebra::DVector::from_column_slice(c);
+    if support.is_empty() || support.len() > 6 {
+        return None;
+    }
+    let a = nalgebra::DMatrix::from_fn(6, support.len(), |i, k| cols[support[k]][i]);
+    let qr = a.qr();
+    let q = qr.q();
+    let r = &b - &q * (q.transpose() * &b);
+    let objective = b.dot(&r);
+    if !(objective > 0.0 && objective.is_finite()) {
+        return None;
+    }
+    let t = 2.0 * limit / objective;
+    let ones = nalgebra::DVector::from_element(support.len(), 1.0);
+    let y = qr.r().transpose().solve_lower_triangular(&ones)?;
+    let z = &q * y;
+    let worst = support
+        .iter()
+        .map(|&j| t * nalgebra::DVector::from_column_slice(&cols[j]).dot(&r))
+        .fold(0.0_f64, f64::max);
+    let mu = 2.0 * worst + 1.0;
+    let u = &r * t - &z * mu;
+    u.iter()
+        .all(|x| x.is_finite())
+        .then(|| Wrench::from_fn(|i, _| u[i]))
 }
 
 /// The linearization whose circumscribed cones give [`exact_certificate`] its last resort.

@@ -34,8 +34,17 @@ pub struct Distribution {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DistributeError {
     /// No forces in the (linearized or exact) cones balance the wrench: principle (i) fails.
+    /// The verdict carries its proof: a point `u` of the polar set of the cones the method uses
+    /// whose objective `-w_ext^T u` reaches [`crate::MAX_AMPLIFICATION`] times the wrench's size,
+    /// which [`crate::certifies_infeasible`] (exact cones) or
+    /// [`crate::certifies_infeasible_linearized`] (the linearized ones) accepts. A method that
+    /// holds no such point says [`DistributeError::Unproven`] instead.
     #[error("the wrench cannot be balanced by this grasp")]
-    Infeasible,
+    Infeasible {
+        /// The point of the polar set that proves it (N^-1 in the force rows, (N mm)^-1 in the
+        /// moment rows).
+        certificate: Wrench,
+    },
     /// The wrench has a NaN or infinite component.
     #[error("the wrench has a non-finite component")]
     NonFiniteWrench,
@@ -74,15 +83,19 @@ pub enum DistributeError {
 pub trait Distributor {
     /// The method's name as reports print it.
     fn name(&self) -> &str;
-    /// Least-`s` contact forces that balance `w_ext`, or why there are none.
+    /// Least-`s` contact forces that balance `w_ext`, or why there are none (a verdict of
+    /// "cannot be balanced" with the certificate that proves it).
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError>;
-    /// The certificate of the last [`DistributeError::Infeasible`]: a point `u` of the polar set
-    /// of the cones the method uses whose objective `-w_ext^T u` reaches
-    /// [`crate::MAX_AMPLIFICATION`] times the wrench's size, which [`crate::certifies_infeasible`]
-    /// (exact cones) or [`crate::certifies_infeasible_linearized`] (the linearized ones) accepts.
-    /// Every method of the project returns one with every `Infeasible` (`None` otherwise).
-    fn certificate(&self) -> Option<Wrench> {
-        None
+}
+
+/// A boxed method is a method: wrappers such as a proof lent from another method take either.
+impl<D: Distributor + ?Sized> Distributor for Box<D> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+        (**self).distribute(w_ext)
     }
 }
 

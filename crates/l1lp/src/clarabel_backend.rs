@@ -1,12 +1,13 @@
 //! The 1-norm LP on clarabel's interior-point method.
 
-use crate::reduce::{ACCEPT_TOL, Proof, Reduced};
+use crate::method::{Backend, Decision, L1lp};
+use crate::reduce::{ACCEPT_TOL, Reduced};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
     SolverStatus, ZeroConeT,
 };
-use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
 
 /// The tolerances handed to clarabel (gap, absolute and relative, and feasibility).
 pub const CLARABEL_TOL: f64 = 1e-10;
@@ -19,19 +20,18 @@ pub const CLARABEL_ACCURACY: f64 = 1e-7;
 /// `A = [U_r^T D W; -I]`, `b = [rhs; 0]` and the cones `{0}^r x R_+^n`. The solver (its symbolic
 /// factorization included) is built once per grasp; each wrench only replaces `b` (presolve is
 /// off so that clarabel allows it).
-pub struct Clarabel {
-    grasp: Grasp,
-    reduced: Reduced,
+pub type Clarabel = L1lp<ClarabelModel>;
+
+/// What [`Clarabel`] builds once per grasp: clarabel's solver, its symbolic factorization done.
+pub struct ClarabelModel {
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
-    /// The certificate of the last infeasible wrench and its evidence.
-    proof: Proof,
 }
 
-impl std::fmt::Debug for Clarabel {
+impl std::fmt::Debug for ClarabelModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Clarabel")
-            .field("columns", &self.grasp.len())
+        f.debug_struct("ClarabelModel")
+            .field("rows", &self.b.len())
             .finish()
     }
 }
@@ -50,7 +50,7 @@ fn settings() -> DefaultSettings<f64> {
 
 fn failed(detail: impl Into<String>) -> DistributeError {
     DistributeError::Failed {
-        method: "l1lp-clarabel".to_string(),
+        method: ClarabelModel::NAME.to_string(),
         detail: detail.into(),
     }
 }
@@ -58,7 +58,12 @@ fn failed(detail: impl Into<String>) -> DistributeError {
 impl Clarabel {
     /// The method for `grasp`; builds the solver once.
     pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
-        let reduced = Reduced::new(&grasp);
+        L1lp::build(grasp, ClarabelModel::new)
+    }
+}
+
+impl ClarabelModel {
+    fn new(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
         let (r, n) = (reduced.rows.len(), grasp.len());
         // A in compressed columns: column j holds the reduced rows, then -1 in row r + j.
         let mut colptr = Vec::with_capacity(n + 1);
@@ -87,48 +92,21 @@ impl Clarabel {
         } else {
             None
         };
-        Ok(Clarabel {
-            proof: Proof::default(),
-            grasp,
-            reduced,
-            solver,
-            b,
-        })
+        Ok(ClarabelModel { solver, b })
     }
 }
 
-impl Distributor for Clarabel {
-    fn name(&self) -> &str {
-        "l1lp-clarabel"
-    }
+impl Backend for ClarabelModel {
+    const NAME: &'static str = "l1lp-clarabel";
 
-    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.proof.clear();
-        let result = self.decide(w_ext);
-        self.proof
-            .prove("l1lp-clarabel", &self.grasp, &self.reduced, w_ext, result)
-    }
-
-    fn certificate(&self) -> Option<Wrench> {
-        self.proof.certificate
-    }
-}
-
-impl Clarabel {
-    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
-    /// `Infeasible`.
-    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(DistributeError::NonFiniteWrench);
-        }
-        let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
-        let m = self.grasp.contacts().len();
-        let (Some(solver), true) = (self.solver.as_mut(), rhs.norm > 0.0) else {
-            return Ok(Distribution {
-                s: 0.0,
-                forces: vec![[0.0; 4]; m],
-                counters: Counters::default(),
-            });
+    fn decide(
+        &mut self,
+        grasp: &Grasp,
+        reduced: &Reduced,
+        rhs: &ReducedRhs,
+    ) -> Result<Decision, DistributeError> {
+        let Some(solver) = self.solver.as_mut() else {
+            return Err(failed("no equality rows to solve"));
         };
         self.b[..rhs.values.len()].copy_from_slice(&rhs.values);
         solver
@@ -143,11 +121,11 @@ impl Clarabel {
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(DistributeError::Infeasible);
+                return Ok(Decision::Unbalanced { past_limit: None });
             }
             SolverStatus::MaxIterations | SolverStatus::MaxTime => {
                 return Err(DistributeError::NotConverged {
-                    method: "l1lp-clarabel".to_string(),
+                    method: Self::NAME.to_string(),
                     detail: format!("{:?}", sol.status),
                 });
             }
@@ -159,11 +137,11 @@ impl Clarabel {
         // Where the crossover finds no proven basis, the interior point's answer stands, its
         // rows solved to round-off on its own support (it stops with a residual small against
         // its iterate, which is large where the forces dwarf the wrench).
-        let x = match self.reduced.crossover(&rhs.values, &sol.x) {
+        let x = match reduced.crossover(&rhs.values, &sol.x) {
             Some(x) => x,
             None => {
                 let mut x = sol.x.clone();
-                let r = self.reduced.refine(&rhs.values, &mut x);
+                let r = reduced.refine(&rhs.values, &mut x);
                 if r > ACCEPT_TOL {
                     return Err(failed(format!(
                         "the equilibrium rows hold to {r:e} of the wrench only"
@@ -173,19 +151,17 @@ impl Clarabel {
             }
         };
         let lambda: Vec<f64> = x.iter().map(|l| l.max(0.0) * rhs.norm).collect();
-        if !self
-            .reduced
-            .believable(lambda.iter().sum::<f64>() / rhs.norm)
-        {
-            self.proof.past_limit = Some(lambda);
-            return Err(DistributeError::Infeasible);
+        if !reduced.believable(lambda.iter().sum::<f64>() / rhs.norm) {
+            return Ok(Decision::Unbalanced {
+                past_limit: Some(lambda),
+            });
         }
-        let forces = self.grasp.forces_from_lambda(&lambda);
+        let forces = grasp.forces_from_lambda(&lambda);
         let s = forces.iter().map(|f| f[0]).sum();
-        Ok(Distribution {
+        Ok(Decision::Balanced(Distribution {
             s,
             forces,
             counters,
-        })
+        }))
     }
 }

@@ -1,8 +1,9 @@
 //! The 1-norm LP on HiGHS (feature `highs`; HiGHS is built from C++ source).
 
-use crate::reduce::{ACCEPT_TOL, Proof, REFINE_TOL, Reduced};
+use crate::method::{Backend, Decision, L1lp};
+use crate::reduce::{ACCEPT_TOL, REFINE_TOL, Reduced};
 use highs::{Col, HighsModelStatus, Model, RowProblem, Sense};
-use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
 
 /// A column is on the optimal face when HiGHS prices it (its reduced cost, relative to the costs
 /// 1) within one of these of zero, tried in order: HiGHS's dual feasibility tolerance is 1e-7.
@@ -23,28 +24,27 @@ const DOUBT_TOL: f64 = 1e-7;
 /// as `U_r^T D W lambda - y = 0` with one column `y_i` per reduced row, fixed to the right-hand
 /// side; a wrench changes only the bounds of the `y` columns, so HiGHS re-solves from its last
 /// basis (its own warm start).
-pub struct Highs {
-    grasp: Grasp,
-    reduced: Reduced,
+pub type Highs = L1lp<HighsModel>;
+
+/// What [`Highs`] builds once per grasp: the HiGHS model, kept between wrenches.
+pub struct HighsModel {
     model: Option<Model>,
     y: Vec<Col>,
     /// `|a_j|` in the reduced rows: HiGHS sees unit columns `a_j / |a_j|` with costs `1 / |a_j|`.
     norms: Vec<f64>,
-    /// The certificate of the last infeasible wrench and its evidence.
-    proof: Proof,
 }
 
-impl std::fmt::Debug for Highs {
+impl std::fmt::Debug for HighsModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Highs")
-            .field("columns", &self.grasp.len())
+        f.debug_struct("HighsModel")
+            .field("columns", &self.norms.len())
             .finish()
     }
 }
 
 fn failed(detail: impl Into<String>) -> DistributeError {
     DistributeError::Failed {
-        method: "l1lp-highs".to_string(),
+        method: HighsModel::NAME.to_string(),
         detail: detail.into(),
     }
 }
@@ -52,19 +52,21 @@ fn failed(detail: impl Into<String>) -> DistributeError {
 impl Highs {
     /// The method for `grasp`; builds the model once.
     pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
-        let reduced = Reduced::new(&grasp);
+        L1lp::build(grasp, HighsModel::new)
+    }
+}
+
+impl HighsModel {
+    fn new(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
         let norms: Vec<f64> = (0..grasp.len())
             .map(|j| match reduced.column_norm(j) {
                 n if n > 0.0 => n,
                 _ => 1.0,
             })
             .collect();
-        let (model, y) = Self::build(&reduced, &norms)?;
-        Ok(Highs {
-            proof: Proof::default(),
+        let (model, y) = Self::build(reduced, &norms)?;
+        Ok(HighsModel {
             norms,
-            grasp,
-            reduced,
             model: Some(model),
             y,
         })
@@ -99,7 +101,7 @@ impl Highs {
     }
 }
 
-impl Highs {
+impl HighsModel {
     fn solve_with(
         &self,
         mut model: Model,
@@ -112,7 +114,7 @@ impl Highs {
     }
 }
 
-impl Highs {
+impl HighsModel {
     /// `lambda` (for the unit right-hand side `rhs`) from an optimal model, and its residual:
     /// HiGHS's vertex refined on its support (its tolerances are absolute, 1e-7), and if that
     /// does not balance the rows, lambda on the whole optimal face, the columns HiGHS prices at
@@ -122,15 +124,15 @@ impl Highs {
     ///
     /// Also returns the most negative reduced cost relative to the costs 1: the model's columns are
     /// normalized, so HiGHS's dual tolerance on a long column is loose by its length.
-    fn read(&self, solved: &highs::SolvedModel, rhs: &[f64]) -> Read {
-        let n = self.grasp.len();
+    fn read(&self, reduced: &Reduced, solved: &highs::SolvedModel, rhs: &[f64]) -> Read {
+        let n = self.norms.len();
         let sol = solved.get_solution();
         let mut unit: Vec<f64> = sol.columns()[..n]
             .iter()
             .zip(&self.norms)
             .map(|(x, norm)| x / norm)
             .collect();
-        let mut r = self.reduced.refine(rhs, &mut unit);
+        let mut r = reduced.refine(rhs, &mut unit);
         let rc: Vec<f64> = sol.dual_columns()[..n]
             .iter()
             .zip(&self.norms)
@@ -140,7 +142,7 @@ impl Highs {
         if r > REFINE_TOL {
             for tol in FACE_TOLS {
                 let face: Vec<usize> = (0..n).filter(|&j| rc[j].abs() <= tol).collect();
-                let (on_face, r2) = self.reduced.on_face(rhs, &face);
+                let (on_face, r2) = reduced.on_face(rhs, &face);
                 if r2 < r {
                     unit = on_face;
                     r = r2;
@@ -185,56 +187,37 @@ struct Read {
     gap: f64,
 }
 
-impl Highs {
+impl HighsModel {
     /// HiGHS could not decide: the distance of the wrench from the cone of `W` decides "cannot be
     /// balanced" by the rule every method shares ([`sfc_core::CONE_TOL`]; robustness soak, seeds
     /// 14072, 99077, 187817); otherwise HiGHS's own error.
-    fn undecided(&self, rhs: &[f64], error: DistributeError) -> DistributeError {
-        let all: Vec<usize> = (0..self.grasp.len()).collect();
-        if self.reduced.on_face(rhs, &all).1 > sfc_core::CONE_TOL {
-            DistributeError::Infeasible
+    fn undecided(
+        &self,
+        reduced: &Reduced,
+        rhs: &[f64],
+        error: DistributeError,
+    ) -> Result<Decision, DistributeError> {
+        let all: Vec<usize> = (0..self.norms.len()).collect();
+        if reduced.on_face(rhs, &all).1 > sfc_core::CONE_TOL {
+            Ok(Decision::Unbalanced { past_limit: None })
         } else {
-            error
+            Err(error)
         }
     }
 }
 
-impl Distributor for Highs {
-    fn name(&self) -> &str {
-        "l1lp-highs"
-    }
+impl Backend for HighsModel {
+    const NAME: &'static str = "l1lp-highs";
 
-    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.proof.clear();
-        let result = self.decide(w_ext);
-        self.proof
-            .prove("l1lp-highs", &self.grasp, &self.reduced, w_ext, result)
-    }
-
-    fn certificate(&self) -> Option<Wrench> {
-        self.proof.certificate
-    }
-}
-
-impl Highs {
-    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
-    /// `Infeasible`.
-    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(DistributeError::NonFiniteWrench);
-        }
-        let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
-        let m = self.grasp.contacts().len();
-        if rhs.norm == 0.0 || self.y.is_empty() {
-            return Ok(Distribution {
-                s: 0.0,
-                forces: vec![[0.0; 4]; m],
-                counters: Counters::default(),
-            });
-        }
+    fn decide(
+        &mut self,
+        grasp: &Grasp,
+        reduced: &Reduced,
+        rhs: &ReducedRhs,
+    ) -> Result<Decision, DistributeError> {
         let model = match self.model.take() {
             Some(m) => m,
-            None => Self::build(&self.reduced, &self.norms)?.0,
+            None => Self::build(reduced, &self.norms)?.0,
         };
         let conclusive = |r: &Result<highs::SolvedModel, DistributeError>| {
             matches!(r, Ok(m) if matches!(
@@ -252,7 +235,7 @@ impl Highs {
             if conclusive(&solved) {
                 break;
             }
-            let mut fresh = Self::build(&self.reduced, &self.norms)?.0;
+            let mut fresh = Self::build(reduced, &self.norms)?.0;
             match attempt {
                 1 => fresh.set_option("presolve", "off"),
                 2 => fresh.set_option("solver", "ipm"),
@@ -262,7 +245,7 @@ impl Highs {
         }
         let solved = match solved {
             Ok(m) => m,
-            Err(e) => return Err(self.undecided(&rhs.values, e)),
+            Err(e) => return self.undecided(reduced, &rhs.values, e),
         };
         let status = solved.status();
         let counters = Counters {
@@ -271,7 +254,7 @@ impl Highs {
         };
         let result = match status {
             HighsModelStatus::Optimal => {
-                let mut best = self.read(&solved, &rhs.values);
+                let mut best = self.read(reduced, &solved, &rhs.values);
                 if best.residual > TIGHTEN_ABOVE
                     || best.least < -TIGHTEN_ABOVE
                     || best.doubt > TIGHTEN_ABOVE
@@ -282,13 +265,13 @@ impl Highs {
                     // `s` 2e-6 below the optimum (robustness soak, seed 87033; 7e-11 bought
                     // 4e-5, below the exact cone's optimum: seed 128188). Once more with
                     // tolerances 1e-10.
-                    let mut tight = Self::build(&self.reduced, &self.norms)?.0;
+                    let mut tight = Self::build(reduced, &self.norms)?.0;
                     tight.set_option("primal_feasibility_tolerance", 1e-10);
                     tight.set_option("dual_feasibility_tolerance", 1e-10);
                     if let Ok(again) = self.solve_with(tight, &rhs.values)
                         && again.status() == HighsModelStatus::Optimal
                     {
-                        let next = self.read(&again, &rhs.values);
+                        let next = self.read(reduced, &again, &rhs.values);
                         if next.doubt <= best.doubt
                             && next.residual <= best.residual.max(REFINE_TOL)
                         {
@@ -300,37 +283,35 @@ impl Highs {
                 let lambda: Vec<f64> = unit.iter().map(|l| l * rhs.norm).collect();
                 // The amplification guard first: an answer 1e8 times the wrench is not one,
                 // however accurate.
-                if !self
-                    .reduced
-                    .believable(lambda.iter().sum::<f64>() / rhs.norm)
-                {
-                    self.proof.past_limit = Some(lambda);
-                    Err(DistributeError::Infeasible)
+                if !reduced.believable(lambda.iter().sum::<f64>() / rhs.norm) {
+                    Ok(Decision::Unbalanced {
+                        past_limit: Some(lambda),
+                    })
                 } else if r > ACCEPT_TOL || best.doubt > DOUBT_TOL {
                     Err(failed(format!(
                         "inaccurate vertex (residual {r:e}, s uncertain by {:e})",
                         best.doubt
                     )))
                 } else {
-                    let forces = self.grasp.forces_from_lambda(&lambda);
+                    let forces = grasp.forces_from_lambda(&lambda);
                     let s = forces.iter().map(|f| f[0]).sum();
-                    Ok(Distribution {
+                    Ok(Decision::Balanced(Distribution {
                         s,
                         forces,
                         counters,
-                    })
+                    }))
                 }
             }
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
-                Err(DistributeError::Infeasible)
+                Ok(Decision::Unbalanced { past_limit: None })
             }
             HighsModelStatus::ReachedIterationLimit | HighsModelStatus::ReachedTimeLimit => {
                 Err(DistributeError::NotConverged {
-                    method: "l1lp-highs".to_string(),
+                    method: Self::NAME.to_string(),
                     detail: format!("{status:?}"),
                 })
             }
-            other => Err(self.undecided(&rhs.values, failed(format!("{other:?}")))),
+            other => self.undecided(reduced, &rhs.values, failed(format!("{other:?}"))),
         };
         self.model = Some(Model::from(solved));
         result

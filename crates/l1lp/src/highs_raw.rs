@@ -9,7 +9,9 @@
 //! tolerances at 1e-10, and
 //! nothing after the solve but reading `lambda`. Its "cannot be balanced" is HiGHS's
 //! infeasibility, or an optimum beyond the amplification limit (the one rule it shares, by
-//! definition of the answer). Not a method for users (its answers are HiGHS's, unrefined), so it
+//! definition of the answer), proven as every verdict is: HiGHS's dual point `u = D y` (either
+//! sign) as the hint of [`sfc_core::linearized_certificate`], or else
+//! [`DistributeError::Unproven`]. Not a method for users (its answers are HiGHS's, unrefined), so it
 //! is not in [`crate::BACKENDS`].
 
 use highs::{HighsModelStatus, RowProblem, Sense};
@@ -110,6 +112,16 @@ impl Distributor for HighsRaw {
         model.set_option("primal_feasibility_tolerance", RAW_TOL);
         model.set_option("dual_feasibility_tolerance", RAW_TOL);
         let solved = model.try_solve().map_err(|e| failed(format!("{e:?}")))?;
+        let unbalanced = || {
+            let y = solved.get_solution().dual_rows().to_vec();
+            let u = Wrench::from_fn(|r, _| y.get(r).copied().unwrap_or(0.0) * self.scale[r]);
+            match sfc_core::linearized_certificate(&self.grasp, w_ext, &[u, -u]) {
+                Some(certificate) => DistributeError::Infeasible { certificate },
+                None => DistributeError::Unproven {
+                    method: "l1lp-highs-raw".to_string(),
+                },
+            }
+        };
         match solved.status() {
             HighsModelStatus::Optimal => {
                 let sol = solved.get_solution();
@@ -120,7 +132,7 @@ impl Distributor for HighsRaw {
                     .collect();
                 let s: f64 = lambda.iter().sum();
                 if s > MAX_AMPLIFICATION * sfc_core::wrench_size(self.grasp.contacts(), w_ext) {
-                    return Err(DistributeError::Infeasible);
+                    return Err(unbalanced());
                 }
                 Ok(Distribution {
                     s,
@@ -129,7 +141,7 @@ impl Distributor for HighsRaw {
                 })
             }
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
-                Err(DistributeError::Infeasible)
+                Err(unbalanced())
             }
             other => Err(failed(format!("HiGHS status {other:?}"))),
         }

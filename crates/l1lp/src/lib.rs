@@ -33,15 +33,17 @@ mod clarabel_backend;
 mod highs_backend;
 #[cfg(feature = "highs")]
 mod highs_raw;
+mod method;
 mod microlp_backend;
 mod reduce;
 
-pub use clarabel_backend::{CLARABEL_ACCURACY, CLARABEL_TOL, Clarabel};
+pub use clarabel_backend::{CLARABEL_ACCURACY, CLARABEL_TOL, Clarabel, ClarabelModel};
 #[cfg(feature = "highs")]
-pub use highs_backend::Highs;
+pub use highs_backend::{Highs, HighsModel};
 #[cfg(feature = "highs")]
 pub use highs_raw::{HighsRaw, RAW_TOL};
-pub use microlp_backend::MicroLp;
+pub use method::L1lp;
+pub use microlp_backend::{MicroLp, MicroLpModel};
 pub use sfc_core::MAX_AMPLIFICATION;
 
 use sfc_core::{DistributeError, Distributor, Grasp};

@@ -1,8 +1,9 @@
 //! The 1-norm LP on microlp, a pure-Rust simplex.
 
-use crate::reduce::{ACCEPT_TOL, Proof, Reduced};
+use crate::method::{Backend, Decision, L1lp};
+use crate::reduce::{ACCEPT_TOL, Reduced};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
-use sfc_core::{Counters, DistributeError, Distribution, Distributor, Grasp, Wrench};
+use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
 
 /// Round-off entries of the reduced rows (below this fraction of the row's largest) are left out
 /// of the model: they only upset microlp's scaling.
@@ -13,24 +14,28 @@ const DROP: f64 = 1e-13;
 /// a right-hand side in place). When microlp's simplex fails on a degenerate model, its dual LP
 /// (24) decides infeasibility and a second ordering of the columns is tried; both are counted as
 /// part of this backend's time.
+pub type MicroLp = L1lp<MicroLpModel>;
+
+/// What [`MicroLp`] builds once per grasp: the sparse rows handed to microlp.
 #[derive(Debug, Clone)]
-pub struct MicroLp {
-    grasp: Grasp,
-    reduced: Reduced,
+pub struct MicroLpModel {
     /// Per reduced row: the `(column, coefficient)` pairs kept.
     sparse_rows: Vec<Vec<(usize, f64)>>,
     /// The columns given to microlp: one of each set of identical columns (a duplicated contact
     /// repeats all its columns, which only makes the simplex degenerate). The others get
     /// `lambda = 0`, which loses nothing: twins are interchangeable.
     unique: Vec<usize>,
-    /// The certificate of the last infeasible wrench and its evidence.
-    proof: Proof,
 }
 
 impl MicroLp {
     /// The method for `grasp`.
     pub fn new(grasp: Grasp) -> Self {
-        let reduced = Reduced::new(&grasp);
+        L1lp::with(grasp, MicroLpModel::new)
+    }
+}
+
+impl MicroLpModel {
+    fn new(grasp: &Grasp, reduced: &Reduced) -> Self {
         let sparse_rows = reduced
             .rows
             .iter()
@@ -50,21 +55,20 @@ impl MicroLp {
                 seen.insert(key)
             })
             .collect();
-        MicroLp {
-            proof: Proof::default(),
-            grasp,
-            reduced,
+        MicroLpModel {
             sparse_rows,
             unique,
         }
     }
-}
 
-impl MicroLp {
-    /// The 1-norm LP with unit-norm right-hand side `rhs`, variables added in `order`:
-    /// `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
-    fn one_norm(&self, rhs: &[f64], order: &[usize]) -> Result<Option<Vec<f64>>, microlp::Error> {
-        let n = self.grasp.len();
+    /// The 1-norm LP on `n` columns with unit-norm right-hand side `rhs`, variables added in
+    /// `order`: `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
+    fn one_norm(
+        &self,
+        n: usize,
+        rhs: &[f64],
+        order: &[usize],
+    ) -> Result<Option<Vec<f64>>, microlp::Error> {
         let mut p = Problem::new(OptimizationDirection::Minimize);
         let mut vars = vec![None; n];
         for &j in order {
@@ -87,15 +91,14 @@ impl MicroLp {
 
     /// LP (24) in the reduced rows: maximize `rhs^T u` subject to `w_j^T u <= 1`; its optimum
     /// (the least `s` for the unit right-hand side), or `None` if unbounded.
-    fn polar_form(&self, rhs: &[f64]) -> Result<Option<f64>, DistributeError> {
+    fn polar_form(&self, reduced: &Reduced, rhs: &[f64]) -> Result<Option<f64>, DistributeError> {
         let mut p = Problem::new(OptimizationDirection::Maximize);
         let u: Vec<_> = rhs
             .iter()
             .map(|b| p.add_var(*b, (f64::NEG_INFINITY, f64::INFINITY)))
             .collect();
         for &j in &self.unique {
-            let col: Vec<_> = self
-                .reduced
+            let col: Vec<_> = reduced
                 .rows
                 .iter()
                 .zip(&u)
@@ -123,57 +126,35 @@ impl MicroLp {
 
 fn failed(detail: impl Into<String>) -> DistributeError {
     DistributeError::Failed {
-        method: "l1lp-microlp".to_string(),
+        method: MicroLpModel::NAME.to_string(),
         detail: detail.into(),
     }
 }
 
-impl Distributor for MicroLp {
-    fn name(&self) -> &str {
-        "l1lp-microlp"
-    }
+impl Backend for MicroLpModel {
+    const NAME: &'static str = "l1lp-microlp";
 
-    fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.proof.clear();
-        let result = self.decide(w_ext);
-        self.proof
-            .prove("l1lp-microlp", &self.grasp, &self.reduced, w_ext, result)
-    }
-
-    fn certificate(&self) -> Option<Wrench> {
-        self.proof.certificate
-    }
-}
-
-impl MicroLp {
-    /// The backend's own decision; [`Distributor::distribute`] adds the certificate of an
-    /// `Infeasible`.
-    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(DistributeError::NonFiniteWrench);
-        }
-        let rhs = self.reduced.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
-        if rhs.norm == 0.0 {
-            return Ok(Distribution {
-                s: 0.0,
-                forces: vec![[0.0; 4]; self.grasp.contacts().len()],
-                counters: Counters::default(),
-            });
-        }
+    fn decide(
+        &mut self,
+        grasp: &Grasp,
+        reduced: &Reduced,
+        rhs: &ReducedRhs,
+    ) -> Result<Decision, DistributeError> {
         // microlp's simplex fails on some degenerate models. Then the columns in reverse order
         // (which pivot differently), then its dual, LP (24) in six free variables, which decides
         // infeasibility (unbounded) when the 1-norm LP cannot.
         let forward: Vec<usize> = self.unique.clone();
         let reverse: Vec<usize> = self.unique.iter().rev().copied().collect();
+        let unbalanced = Ok(Decision::Unbalanced { past_limit: None });
         let mut errors = Vec::new();
         let mut lambda = None;
         for order in [&forward, &reverse] {
-            match self.one_norm(&rhs.values, order) {
+            match self.one_norm(grasp.len(), &rhs.values, order) {
                 Ok(Some(mut l)) => {
                     // microlp's tolerances are absolute; on columns that span many decades its
                     // vertex can miss the rows by 1e-5 (found by the robustness proptest, seed
                     // 775055338). Refine on the support; refuse what stays inaccurate.
-                    let r = self.reduced.refine(&rhs.values, &mut l);
+                    let r = reduced.refine(&rhs.values, &mut l);
                     if r <= ACCEPT_TOL {
                         lambda = Some(Some(l));
                         break;
@@ -184,38 +165,39 @@ impl MicroLp {
                     lambda = Some(None);
                     break;
                 }
-                Err(microlp::Error::Infeasible) => return Err(DistributeError::Infeasible),
+                Err(microlp::Error::Infeasible) => return unbalanced,
                 Err(e) => errors.push(e.to_string()),
             }
         }
         let Some(lambda) = lambda else {
-            return match self.polar_form(&rhs.values) {
-                Ok(Some(s_unit)) if self.reduced.believable(s_unit) => Err(failed(format!(
+            return match self.polar_form(reduced, &rhs.values) {
+                Ok(Some(s_unit)) if reduced.believable(s_unit) => Err(failed(format!(
                     "feasible, but no lambda: {}",
                     errors.join("; ")
                 ))),
-                Ok(_) => Err(DistributeError::Infeasible),
+                Ok(_) => unbalanced,
                 Err(e) => Err(failed(format!("{}; {e}", errors.join("; ")))),
             };
         };
         let Some(lambda) = lambda else {
             return Err(DistributeError::NotConverged {
-                method: "l1lp-microlp".to_string(),
+                method: Self::NAME.to_string(),
                 detail: "interrupted".to_string(),
             });
         };
         let s_unit: f64 = lambda.iter().sum();
-        if !self.reduced.believable(s_unit) {
-            self.proof.past_limit = Some(lambda);
-            return Err(DistributeError::Infeasible);
+        if !reduced.believable(s_unit) {
+            return Ok(Decision::Unbalanced {
+                past_limit: Some(lambda),
+            });
         }
         let lambda: Vec<f64> = lambda.iter().map(|l| l.max(0.0) * rhs.norm).collect();
-        let forces = self.grasp.forces_from_lambda(&lambda);
+        let forces = grasp.forces_from_lambda(&lambda);
         let s = forces.iter().map(|f| f[0]).sum();
-        Ok(Distribution {
+        Ok(Decision::Balanced(Distribution {
             s,
             forces,
             counters: Counters::default(),
-        })
+        }))
     }
 }

@@ -1,6 +1,6 @@
 //! Per-grasp preprocessing shared by the backends: the reduced rows of `W`.
 
-use sfc_core::{DistributeError, Distribution, Grasp, ReducedRhs, RowSpace, Wrench};
+use sfc_core::{Grasp, ReducedRhs, RowSpace, Wrench};
 
 /// A backend's answer is refined until the equality rows hold to this (relative to the
 /// right-hand side, which is unit norm) ...
@@ -27,56 +27,6 @@ pub struct Reduced {
     norms: Vec<f64>,
 }
 
-/// What stands behind a backend's "cannot be balanced": the certificate of the last infeasible
-/// wrench, and the evidence it is built from.
-#[derive(Debug, Clone, Default)]
-pub struct Proof {
-    /// The certificate of the last infeasible wrench (see `Distributor::certificate`).
-    pub certificate: Option<Wrench>,
-    /// The optimal `lambda` of the last wrench whose optimum was past the amplification limit:
-    /// its dual point is the certificate's first candidate.
-    pub past_limit: Option<Vec<f64>>,
-}
-
-impl Proof {
-    /// Forgets the last wrench's.
-    pub fn clear(&mut self) {
-        self.certificate = None;
-        self.past_limit = None;
-    }
-
-    /// A backend's (`method`'s) `result` for `w_ext`, with "cannot be balanced" given its
-    /// certificate ([`sfc_core::linearized_certificate`], from the dual point of the optimal
-    /// `lambda` when the optimum is past the amplification limit, the ray of the wrench's
-    /// component outside the row space, or the wrench's least distance from the cone of `W`).
-    /// Where none holds the verdict is not proven: [`DistributeError::Unproven`].
-    pub fn prove(
-        &mut self,
-        method: &str,
-        grasp: &Grasp,
-        reduced: &Reduced,
-        w_ext: &Wrench,
-        result: Result<Distribution, DistributeError>,
-    ) -> Result<Distribution, DistributeError> {
-        if matches!(result, Err(DistributeError::Infeasible)) {
-            let mut hints: Vec<Wrench> = self
-                .past_limit
-                .as_deref()
-                .and_then(|l| sfc_core::support_dual(grasp, l))
-                .into_iter()
-                .collect();
-            hints.push(reduced.space.outside_ray(w_ext));
-            self.certificate = sfc_core::linearized_certificate(grasp, w_ext, &hints);
-            if self.certificate.is_none() {
-                return Err(DistributeError::Unproven {
-                    method: method.to_string(),
-                });
-            }
-        }
-        result
-    }
-}
-
 impl Reduced {
     /// The reduced constraints of `grasp`.
     pub fn new(grasp: &Grasp) -> Self {
@@ -99,6 +49,11 @@ impl Reduced {
             })
             .collect();
         Reduced { space, rows, norms }
+    }
+
+    /// The row space of `W`.
+    pub fn space(&self) -> &RowSpace {
+        &self.space
     }
 
     /// See [`RowSpace::rhs`].

@@ -48,9 +48,10 @@ fn check_case(case: &Case, counts: &mut [(usize, usize)]) {
                     }
                     counts[b].0 += 1;
                 }
-                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {
-                    counts[b].1 += 1
-                }
+                (
+                    Err(DistributeError::Infeasible { .. }),
+                    Err(DistributeError::Infeasible { .. }),
+                ) => counts[b].1 += 1,
                 _ => panic!("{} #{i}: polar {r:?}, {name} {got:?}", case.label),
             }
         }
@@ -138,7 +139,10 @@ fn the_raw_comparator_agrees_with_polar() {
                         .unwrap_or_else(|e| panic!("{} #{i}: {e}", case.label));
                     agreed += 1;
                 }
-                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => agreed += 1,
+                (
+                    Err(DistributeError::Infeasible { .. }),
+                    Err(DistributeError::Infeasible { .. }),
+                ) => agreed += 1,
                 (_, Err(DistributeError::Failed { .. })) => unknown += 1,
                 (p, r) => panic!("{} #{i}: polar {p:?}, raw {r:?}", case.label),
             }

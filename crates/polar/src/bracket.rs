@@ -24,7 +24,11 @@ pub enum Bracketed {
         s_lower: f64,
     },
     /// Not even the circumscribed polytope balances it: neither do the exact cones (certified).
-    Infeasible,
+    Infeasible {
+        /// The circumscribed cones' certificate: their polar set lies inside the exact one, so
+        /// it proves the exact cones cannot balance the wrench either.
+        certificate: Wrench,
+    },
 }
 
 impl Bracketed {
@@ -35,7 +39,7 @@ impl Bracketed {
         match self {
             Bracketed::Balanced { upper, s_lower } => Some(gap(upper.s, *s_lower)),
             Bracketed::Undecided { .. } => Some(f64::INFINITY),
-            Bracketed::Infeasible => None,
+            Bracketed::Infeasible { .. } => None,
         }
     }
 
@@ -45,7 +49,7 @@ impl Bracketed {
             Bracketed::Balanced { s_lower, .. } | Bracketed::Undecided { s_lower } => {
                 Some(*s_lower)
             }
-            Bracketed::Infeasible => None,
+            Bracketed::Infeasible { .. } => None,
         }
     }
 }
@@ -88,32 +92,35 @@ impl Bracket {
         self.inner_ns
     }
 
-    /// One wrench through both. Errors other than "cannot be balanced" are passed on.
+    /// One wrench through both. Errors other than "cannot be balanced" (and, on the inscribed
+    /// cones, "unproven") are passed on.
     pub fn bracket(&mut self, w_ext: &Wrench) -> Result<Bracketed, DistributeError> {
         let outer = match self.outer.distribute(w_ext) {
-            Ok(d) => Some(d.s),
-            Err(DistributeError::Infeasible) => None,
+            Ok(d) => Ok(d.s),
+            Err(DistributeError::Infeasible { certificate }) => Err(certificate),
             Err(e) => return Err(e),
         };
         let start = std::time::Instant::now();
         let inner = self.inner.distribute(w_ext);
         self.inner_ns = start.elapsed().as_nanos() as f64;
+        // Inscribed cones that cannot balance the wrench, proven or not, leave the gap
+        // infinite: no bound on the excess either way.
         let inner = match inner {
             Ok(d) => Some(d),
-            Err(DistributeError::Infeasible) => None,
+            Err(DistributeError::Infeasible { .. } | DistributeError::Unproven { .. }) => None,
             Err(e) => return Err(e),
         };
         Ok(match (inner, outer) {
             // Round-off can put the bounds a hair apart the wrong way; s_lower <= s always.
-            (Some(upper), Some(s_lower)) => Bracketed::Balanced {
+            (Some(upper), Ok(s_lower)) => Bracketed::Balanced {
                 s_lower: s_lower.min(upper.s),
                 upper,
             },
-            (None, Some(s_lower)) => Bracketed::Undecided { s_lower },
-            (None, None) => Bracketed::Infeasible,
+            (None, Ok(s_lower)) => Bracketed::Undecided { s_lower },
+            (None, Err(certificate)) => Bracketed::Infeasible { certificate },
             // The outer polytope contains the inner one; a numerical disagreement at the edge of
             // "cannot be balanced": no certificate.
-            (Some(upper), None) => Bracketed::Balanced {
+            (Some(upper), Err(_)) => Bracketed::Balanced {
                 upper,
                 s_lower: 0.0,
             },

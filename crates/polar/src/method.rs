@@ -45,8 +45,6 @@ pub struct Polar {
     space: Option<sfc_core::RowSpace>,
     /// `|u_b| |c| / s` of the last optimal solve (scaled rows), see [`Polar::condition`].
     condition: f64,
-    /// The certificate of the last wrench found infeasible (see [`Distributor::certificate`]).
-    certificate: Option<Wrench>,
     /// On a large grasp, warm or cold by the columns each has visited (see
     /// [`Polar::warm_start`]).
     start: StartChoice,
@@ -82,7 +80,6 @@ impl Polar {
         Ok(Polar {
             space: (space.rank() < 6).then_some(space),
             condition: 1.0,
-            certificate: None,
             start: StartChoice::default(),
             grasp,
             lp,
@@ -462,14 +459,13 @@ impl Polar {
     /// rank-deficient `W`, else the ray of the wrench's least distance from the cone of `W`).
     /// Where none holds (on some degenerate grasps the rays are too short for their round-off)
     /// the verdict is not proven: [`DistributeError::Unproven`].
-    fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
+    fn infeasible(&self, w_ext: &Wrench) -> DistributeError {
         let scale = self.lp.scale();
         let u = self.lp.u();
         let mut hints = vec![Wrench::from_fn(|i, _| u[i] * scale[i])];
         hints.extend(self.space.as_ref().map(|s| s.outside_ray(w_ext)));
-        self.certificate = sfc_core::linearized_certificate(&self.grasp, w_ext, &hints);
-        match self.certificate {
-            Some(_) => DistributeError::Infeasible,
+        match sfc_core::linearized_certificate(&self.grasp, w_ext, &hints) {
+            Some(certificate) => DistributeError::Infeasible { certificate },
             None => DistributeError::Unproven {
                 method: self.name.clone(),
             },
@@ -489,10 +485,6 @@ impl Distributor for Polar {
         &self.name
     }
 
-    fn certificate(&self) -> Option<Wrench> {
-        self.certificate
-    }
-
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
@@ -502,7 +494,6 @@ impl Distributor for Polar {
         if !warm {
             self.lp.reset();
         }
-        self.certificate = None;
         let original = *w_ext;
         // A rank-deficient W: the component of w_ext outside its row space decides "cannot be
         // balanced" by the same tolerance as every other method (sfc_core::RowSpace), not by

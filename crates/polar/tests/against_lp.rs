@@ -44,8 +44,8 @@ fn check(label: &str, grasp: &Grasp, wrenches: &[Wrench]) -> (usize, usize) {
             }
             (
                 None,
-                Err(sfc_core::DistributeError::Infeasible),
-                Err(sfc_core::DistributeError::Infeasible),
+                Err(sfc_core::DistributeError::Infeasible { .. }),
+                Err(sfc_core::DistributeError::Infeasible { .. }),
             ) => inf += 1,
             _ => panic!("{label} #{i}: reference {reference:?}, warm {a:?}, cold {b:?}"),
         }

@@ -75,6 +75,10 @@ fn a_grasp_that_is_not_force_closure_balances_what_it_can() {
         Wrench::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0),
         Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
     ] {
-        assert_eq!(p.distribute(&w), Err(DistributeError::Infeasible));
+        let Err(DistributeError::Infeasible { certificate }) = p.distribute(&w) else {
+            panic!("{w:?} cannot be balanced without friction");
+        };
+        sfc_core::certifies_infeasible_linearized(p.grasp(), &w, &certificate)
+            .expect("the certificate holds");
     }
 }

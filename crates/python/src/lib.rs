@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use sfc_cli::{Failure, Method, SendSolver, SolveSpec};
+use sfc_cli::{Failure, Method, SendSolver, SolveSpec, Verdict};
 use sfc_core::{Contact, Wrench};
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -69,7 +69,8 @@ struct Answers {
     s: Vec<f64>,
     forces: Vec<f64>,
     time_ns: Vec<f64>,
-    optimal: Vec<bool>,
+    status: Vec<&'static str>,
+    error: Vec<Option<String>>,
     iterations: Vec<i64>,
     pivots: Vec<i64>,
     certificate: Vec<f64>,
@@ -107,20 +108,23 @@ impl PyGrasp {
             s: Vec::with_capacity(n),
             forces: Vec::with_capacity(n * m * 4),
             time_ns: Vec::with_capacity(n),
-            optimal: Vec::with_capacity(n),
+            status: Vec::with_capacity(n),
+            error: Vec::with_capacity(n),
             iterations: Vec::with_capacity(n),
             pivots: Vec::with_capacity(n),
             certificate: Vec::with_capacity(n * 6),
             s_lower: spec.bracket.then(|| Vec::with_capacity(n)),
             gap: spec.bracket.then(|| Vec::with_capacity(n)),
         };
-        for (i, w) in wrenches.iter().enumerate() {
-            // A failure drops this method object: its warm state is not to be trusted.
-            let p = solver.point(i, w)?;
+        for w in wrenches {
+            // Every row is answered: a point the method cannot answer gets its status and
+            // message, and the rows after it are solved as usual.
+            let p = solver.point(w);
             a.time_ns.push(p.time_ns);
-            a.optimal.push(p.answer.is_some());
-            match &p.answer {
-                Some(d) => {
+            a.status.push(p.verdict.status());
+            a.error.push(p.verdict.error().map(str::to_string));
+            match &p.verdict {
+                Verdict::Optimal(d) => {
                     a.s.push(d.s);
                     for f in &d.forces {
                         a.forces.extend_from_slice(f);
@@ -129,14 +133,16 @@ impl PyGrasp {
                     a.pivots.push(d.counters.pivots as i64);
                     a.certificate.extend_from_slice(&[f64::NAN; 6]);
                 }
-                None => {
+                other => {
                     a.s.push(f64::NAN);
                     a.forces.extend(std::iter::repeat_n(f64::NAN, m * 4));
                     a.iterations.push(0);
                     a.pivots.push(0);
-                    match p.certificate {
-                        Some(u) => a.certificate.extend(u.iter().copied()),
-                        None => a.certificate.extend_from_slice(&[f64::NAN; 6]),
+                    match other {
+                        Verdict::Infeasible { certificate } => {
+                            a.certificate.extend(certificate.iter().copied())
+                        }
+                        _ => a.certificate.extend_from_slice(&[f64::NAN; 6]),
                     }
                 }
             }
@@ -272,9 +278,13 @@ struct Solution {
     /// `(n,)`: the solver's own time per wrench (ns).
     #[pyo3(get)]
     time_ns: Py<PyArray1<f64>>,
-    /// `"optimal"` or `"infeasible"` per wrench.
+    /// Per wrench: `"optimal"`, `"infeasible"`, `"unproven"` (the method can decide neither
+    /// way) or `"failed"` (it failed numerically), the words of `sfc solve`.
     #[pyo3(get)]
     status: Vec<&'static str>,
+    /// Per wrench: the method's message where the status is `unproven` or `failed`, else `None`.
+    #[pyo3(get)]
+    error: Vec<Option<String>>,
     /// `(n,)`: interior-point iterations.
     #[pyo3(get)]
     iterations: Py<PyArray1<i64>>,
@@ -306,11 +316,8 @@ impl Solution {
                 .into_pyarray(py)
                 .unbind(),
             time_ns: a.time_ns.into_pyarray(py).unbind(),
-            status: a
-                .optimal
-                .iter()
-                .map(|&o| if o { "optimal" } else { "infeasible" })
-                .collect(),
+            status: a.status,
+            error: a.error,
             iterations: a.iterations.into_pyarray(py).unbind(),
             pivots: a.pivots.into_pyarray(py).unbind(),
             certificate: Array2::from_shape_vec((n, 6), a.certificate)
@@ -330,13 +337,15 @@ impl Solution {
     }
 
     fn __repr__(&self) -> String {
-        let optimal = self.status.iter().filter(|s| **s == "optimal").count();
+        let count = |word: &str| self.status.iter().filter(|s| **s == word).count();
         format!(
-            "Solution(method={:?}, points={}, optimal={}, infeasible={})",
+            "Solution(method={:?}, points={}, optimal={}, infeasible={}, unproven={}, failed={})",
             self.method,
             self.status.len(),
-            optimal,
-            self.status.len() - optimal
+            count("optimal"),
+            count("infeasible"),
+            count("unproven"),
+            count("failed")
         )
     }
 }

@@ -1,6 +1,7 @@
 """The package's shapes, dtypes and contract, and every bad input raising ValueError by name."""
 
 import json
+import pathlib
 import math
 
 import numpy as np
@@ -184,3 +185,22 @@ def test_a_bad_file_is_refused_by_field(write_scenario):
     with pytest.raises(ValueError) as e:
         sfc.load(write_scenario(f))
     assert "wrenches[1]" in str(e.value)
+
+
+def _undecidable():
+    path = pathlib.Path(__file__).resolve().parents[2] / "cli" / "tests" / "cases" / "undecidable.json"
+    return json.loads(path.read_text())
+
+
+@pytest.mark.parametrize("method, backend", [("polar", None), ("l1lp", None), ("socp", None), ("socp", "clarabel")])
+def test_an_undecidable_row_costs_no_other_row_its_answer(method, backend):
+    # crates/cli/tests/cases/undecidable.json: its second wrench no method can decide.
+    case = _undecidable()
+    sol = sfc.Grasp(case).solve(wrenches_of(case), method=method, backend=backend, j=8, k=1)
+    assert sol.status == ["optimal", "unproven", "optimal"], method
+    assert sol.error[0] is None and sol.error[2] is None
+    assert "no certificate" in sol.error[1]
+    assert math.isnan(sol.s[1]) and np.all(np.isnan(sol.forces[1]))
+    assert sol.s[0] == pytest.approx(1.0, rel=1e-9) and sol.s[2] == 0.0
+    [many] = sfc.solve_many([case], [wrenches_of(case)], method=method, backend=backend, j=8, k=1)
+    assert many.status == sol.status

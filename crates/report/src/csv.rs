@@ -36,6 +36,7 @@ pub const SWEEP_COLUMNS: &[&str] = &[
     "gap_median",
     "gap_max",
     "bracket_violations",
+    "unproven",
 ];
 
 /// `reports/scaling.csv`'s columns.
@@ -159,6 +160,7 @@ pub fn sweep(study: &Study) -> String {
                 r.gap_median.field(),
                 r.gap_max.field(),
                 r.bracket_violations.field(),
+                r.unproven.field(),
             ]
         }),
     )

@@ -868,4 +868,29 @@ fn checks(o: &mut String, study: &Study, builtin: bool) {
         },
         min_excess,
     );
+    let _ = writeln!(o, "{}", statuses(&study.sweep));
+}
+
+/// Per method, the answers that were neither optimal nor infeasible, over every row of the
+/// sweep: `unproven` (no verdict either way, after the exact problem's proof was tried) and
+/// `failed` (an error, or an answer that failed `verify`).
+fn statuses(sweep: &[sfc_study::sweep::SweepRow]) -> String {
+    let mut methods: Vec<(String, usize, usize)> = Vec::new();
+    for r in sweep {
+        match methods.iter_mut().find(|(m, _, _)| *m == r.method) {
+            Some(entry) => {
+                entry.1 += r.unproven;
+                entry.2 += r.failures;
+            }
+            None => methods.push((r.method.clone(), r.unproven, r.failures)),
+        }
+    }
+    let list: Vec<String> = methods
+        .iter()
+        .map(|(m, u, f)| format!("{m} {u} unproven, {f} failed"))
+        .collect();
+    format!(
+        "- Answers neither optimal nor infeasible, per method over the whole sweep: {}.",
+        list.join("; ")
+    )
 }

@@ -35,8 +35,6 @@ pub struct Clarabel {
     space: RowSpace,
     solver: Option<DefaultSolver<f64>>,
     b: Vec<f64>,
-    /// The certificate of the last infeasible wrench.
-    certificate: Option<Wrench>,
 }
 
 impl std::fmt::Debug for Clarabel {
@@ -219,7 +217,6 @@ impl Clarabel {
             space,
             solver,
             b,
-            certificate: None,
         })
     }
 
@@ -235,16 +232,15 @@ impl Clarabel {
     /// limit are LP (24)'s optimal `u` with the exact cones and at a primal-infeasible stop its
     /// Farkas ray; and the ray of the wrench's component outside the row space). Where none
     /// holds, clarabel's decision is not proven: [`DistributeError::Unproven`].
-    fn infeasible(&mut self, w_ext: &Wrench) -> DistributeError {
+    fn infeasible(&self, w_ext: &Wrench) -> DistributeError {
         let mut hints = vec![self.space.outside_ray(w_ext)];
         if let Some(solver) = &self.solver {
             let y: Vec<f64> = solver.solution.z[..self.space.rank()].to_vec();
             let u = self.space.lift(&y);
             hints.extend([-u, u]);
         }
-        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &hints);
-        match self.certificate {
-            Some(_) => DistributeError::Infeasible,
+        match sfc_core::exact_certificate(&self.contacts, w_ext, &hints) {
+            Some(certificate) => DistributeError::Infeasible { certificate },
             None => DistributeError::Unproven {
                 method: "socp-clarabel".to_string(),
             },
@@ -257,46 +253,42 @@ impl Distributor for Clarabel {
         "socp-clarabel"
     }
 
-    fn certificate(&self) -> Option<Wrench> {
-        self.certificate
-    }
-
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        self.certificate = None;
-        match self.decide(w_ext) {
-            Err(DistributeError::Infeasible) => Err(self.infeasible(w_ext)),
-            Ok(mut d) => {
+        match self.decide(w_ext)? {
+            None => Err(self.infeasible(w_ext)),
+            Some(mut d) => {
                 // clarabel stops with its residual small against the forces; where they dwarf
                 // the wrench, the residual is brought to round-off of the wrench as well.
                 self.balance.apply(w_ext, &mut d.forces);
                 d.s = d.forces.iter().map(|f| f[0]).sum();
                 Ok(d)
             }
-            other => other,
         }
     }
 }
 
 impl Clarabel {
-    /// Clarabel's own decision; [`Distributor::distribute`] adds the certificate of an
-    /// `Infeasible`.
-    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
+    /// Clarabel's own decision: forces, or `None` for "cannot be balanced", whose certificate
+    /// [`Distributor::distribute`] finds.
+    fn decide(&mut self, w_ext: &Wrench) -> Result<Option<Distribution>, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
         let m = self.contacts.len();
-        let rhs = self.space.rhs(w_ext).ok_or(DistributeError::Infeasible)?;
+        let Some(rhs) = self.space.rhs(w_ext) else {
+            return Ok(None);
+        };
         let cn = rhs.norm;
         if cn == 0.0 {
-            return Ok(Distribution {
+            return Ok(Some(Distribution {
                 s: 0.0,
                 forces: vec![[0.0; 4]; m],
                 counters: Counters::default(),
-            });
+            }));
         }
         let rhs = rhs.values;
         let Some(solver) = self.solver.as_mut() else {
-            return Err(DistributeError::Infeasible);
+            return Ok(None);
         };
         self.b[..rhs.len()].copy_from_slice(&rhs);
         solver
@@ -313,7 +305,7 @@ impl Clarabel {
             // about 1e-5); verify() still judges the answer.
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(DistributeError::Infeasible);
+                return Ok(None);
             }
             SolverStatus::MaxIterations | SolverStatus::MaxTime => {
                 return Err(DistributeError::NotConverged {
@@ -337,12 +329,12 @@ impl Clarabel {
             .collect();
         let s: f64 = forces.iter().map(|f| f[0]).sum();
         if !self.space.believable(s / cn) {
-            return Err(DistributeError::Infeasible);
+            return Ok(None);
         }
-        Ok(Distribution {
+        Ok(Some(Distribution {
             s,
             forces,
             counters,
-        })
+        }))
     }
 }

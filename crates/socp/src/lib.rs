@@ -14,6 +14,10 @@
 //! - [`Clarabel`]: the primal problem on clarabel, a general conic solver; the independent
 //!   reference the native backend is checked against.
 //!
+//! [`ExactProof`] lends the exact problem's certificates to a linearized method: the exact polar
+//! set lies inside the polar set of every inscribed linearization, so what the exact cones cannot
+//! balance, the linearized ones cannot either.
+//!
 //! ```
 //! use sfc_core::{Contact, Distributor, Model, Vec3, Wrench};
 //! use sfc_socp::Native;
@@ -34,9 +38,11 @@
 
 mod clarabel;
 mod native;
+mod proof;
 
 pub use clarabel::{Clarabel, SOCP_TOL};
 pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native, Path};
+pub use proof::ExactProof;
 
 use sfc_core::{Contact, DistributeError, Distributor};
 

@@ -128,8 +128,11 @@ fn linearization_is_inscribed_and_converges_to_the_exact_optimum() {
                         }
                     }
                     // What the exact cones cannot balance, no inscribed polytope can.
-                    (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {}
-                    (Ok(_), Err(DistributeError::Infeasible)) => {}
+                    (
+                        Err(DistributeError::Infeasible { .. }),
+                        Err(DistributeError::Infeasible { .. }),
+                    ) => {}
+                    (Ok(_), Err(DistributeError::Infeasible { .. })) => {}
                     _ => panic!("{} #{i} J={j} K={k}: socp {e:?}, polar {p:?}", case.label),
                 }
             }

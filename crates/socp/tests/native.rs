@@ -57,12 +57,12 @@ fn native_equals_clarabel_on_the_agreement_suite_or_its_certificates_say_why() {
                         ));
                     }
                 }
-                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {
+                (
+                    Err(DistributeError::Infeasible { certificate: u }),
+                    Err(DistributeError::Infeasible { .. }),
+                ) => {
                     infeasible += 1;
-                    let u = native
-                        .certificate()
-                        .expect("infeasible carries a certificate");
-                    if let Err(e) = certifies(&case.contacts, w, &u) {
+                    if let Err(e) = certifies(&case.contacts, w, u) {
                         panic!("{} #{i}: certificate refused: {e}", case.label);
                     }
                 }
@@ -97,8 +97,8 @@ fn what_the_exact_cones_cannot_balance_no_inscribed_cone_can_and_circumscribed_c
             let n = native.distribute(w);
             let (p, q) = (inner.distribute(w), outer.distribute(w));
             match &n {
-                Err(DistributeError::Infeasible) => assert!(
-                    matches!(p, Err(DistributeError::Infeasible)),
+                Err(DistributeError::Infeasible { .. }) => assert!(
+                    matches!(p, Err(DistributeError::Infeasible { .. })),
                     "{} #{i}: exact infeasible, inscribed {p:?}",
                     case.label
                 ),
@@ -129,8 +129,9 @@ fn zero_wrench_needs_no_force_and_a_rank_deficient_grasp_refuses_what_it_cannot_
     let zero = native.distribute(&Wrench::zeros()).expect("zero wrench");
     assert_eq!(zero.s, 0.0);
     let moment = Wrench::new(0.0, 0.0, 0.0, 0.0, 0.0, 40.0);
-    assert_eq!(native.distribute(&moment), Err(DistributeError::Infeasible));
-    let u = native.certificate().expect("certificate");
+    let Err(DistributeError::Infeasible { certificate: u }) = native.distribute(&moment) else {
+        panic!("a pure moment cannot be balanced");
+    };
     certifies(&case.contacts, &moment, &u).expect("the certificate holds");
 }
 
@@ -305,19 +306,17 @@ fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
         let case = sfc_scenarios::hard::case(seed).expect("the case");
         let w = case.wrenches[wrench];
         let mut native = Native::new(case.contacts.clone());
-        match native.distribute(&w) {
-            Err(DistributeError::Infeasible) => {}
+        let u = match native.distribute(&w) {
+            Err(DistributeError::Infeasible { certificate }) => certificate,
             other => panic!("seed {seed} wrench {wrench}: {other:?}"),
-        }
-        let u = native.certificate().expect("a certificate");
+        };
         certifies(&case.contacts, &w, &u)
             .unwrap_or_else(|e| panic!("seed {seed} wrench {wrench}: {e}"));
         let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("built");
-        assert!(
-            matches!(clarabel.distribute(&w), Err(DistributeError::Infeasible)),
-            "seed {seed} wrench {wrench}: clarabel"
-        );
-        let v = clarabel.certificate().expect("clarabel's certificate");
+        let v = match clarabel.distribute(&w) {
+            Err(DistributeError::Infeasible { certificate }) => certificate,
+            other => panic!("seed {seed} wrench {wrench}: clarabel {other:?}"),
+        };
         certifies(&case.contacts, &w, &v)
             .unwrap_or_else(|e| panic!("seed {seed} wrench {wrench}, clarabel: {e}"));
     }

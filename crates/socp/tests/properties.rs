@@ -43,8 +43,8 @@ proptest! {
                     prop_assert!(e.s <= p.s * (1.0 + 100.0 * SOCP_TOL) + 1e-12, "{name}: {} > {}", e.s, p.s);
                     prop_assert!(verify(&contacts, &w, e, Tolerance::uniform(1e-7)).is_ok());
                 }
-                (Ok(_), Err(DistributeError::Infeasible)) => {}
-                (Err(DistributeError::Infeasible), Err(DistributeError::Infeasible)) => {}
+                (Ok(_), Err(DistributeError::Infeasible { .. })) => {}
+                (Err(DistributeError::Infeasible { .. }), Err(DistributeError::Infeasible { .. })) => {}
                 _ => prop_assert!(false, "{name}: socp {:?}, polar {:?}", exact, lin),
             }
         }

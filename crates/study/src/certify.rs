@@ -48,6 +48,26 @@ pub struct CellResult {
     pub excess_max: Option<f64>,
     /// Median time of the polar method (inscribed cones, warm) per wrench, ns.
     pub time_median_ns: f64,
+    /// Wrenches this cell could not judge (a method gave no verdict on them: the circumscribed
+    /// cones' or the exact solver's unproven or failed), left out of `gap_max` and
+    /// `excess_max`, and the first of them with its message.
+    pub unanswered: Unanswered,
+}
+
+/// The wrenches a cell could not judge.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Unanswered {
+    /// How many.
+    pub count: usize,
+    /// The first: its index and why.
+    pub first: Option<(usize, String)>,
+}
+
+impl Unanswered {
+    fn record(&mut self, i: usize, why: String) {
+        self.count += 1;
+        self.first.get_or_insert((i, why));
+    }
 }
 
 /// The search's answer.
@@ -119,31 +139,45 @@ pub fn grid(contacts: &[Contact], limits: Limits) -> Vec<(usize, Linearization)>
 }
 
 /// One cell on every wrench: the bracket per wrench, its largest gap, the excess over `exact`
-/// (the SOCP's `s` per wrench, `None` where it cannot balance it) if given, and the time.
+/// (the SOCP's answer per wrench: `s`, `None` where it cannot balance it, or why it has no
+/// verdict) if given, and the time. A wrench without a verdict is left out and counted.
 pub fn evaluate(
     contacts: &[Contact],
     wrenches: &[Wrench],
     lin: Linearization,
-    exact: Option<&[Option<f64>]>,
+    exact: Option<&[Exact]>,
 ) -> Result<CellResult, CertifyError> {
     let mut bracket =
         Bracket::new(contacts.to_vec(), lin).map_err(|e| CertifyError::Solve(e.to_string()))?;
     let mut gap_max = 0.0_f64;
     let mut excess_max: Option<f64> = exact.map(|_| 0.0);
     let mut times = Vec::with_capacity(wrenches.len());
+    let mut unanswered = Unanswered::default();
     for (i, w) in wrenches.iter().enumerate() {
-        let b = bracket
-            .bracket(w)
-            .map_err(|e| CertifyError::Solve(format!("wrenches[{i}]: {e}")))?;
+        let b = match bracket.bracket(w) {
+            Ok(b) => b,
+            Err(e) => {
+                unanswered.record(i, e.to_string());
+                continue;
+            }
+        };
+        let reference = match exact.and_then(|ex| ex.get(i)) {
+            Some(Err(e)) => {
+                unanswered.record(i, format!("socp: {e}"));
+                continue;
+            }
+            Some(Ok(s)) => Some(*s),
+            None => None,
+        };
         if let Some(g) = b.gap() {
             gap_max = gap_max.max(g);
         }
-        if let (Some(ex), Some(x)) = (exact, excess_max.as_mut()) {
+        if let (Some(reference), Some(x)) = (reference, excess_max.as_mut()) {
             let upper = match &b {
                 Bracketed::Balanced { upper, .. } => Some(upper.s),
                 _ => None,
             };
-            let e = match (upper, ex.get(i).copied().flatten()) {
+            let e = match (upper, reference) {
                 (Some(s), Some(se)) if se > 0.0 => (s / se - 1.0).max(0.0),
                 (Some(_), Some(_)) | (None, None) => 0.0,
                 (None, Some(_)) => f64::INFINITY,
@@ -172,22 +206,23 @@ pub fn evaluate(
         gap_max,
         excess_max,
         time_median_ns: times.get(times.len() / 2).copied().unwrap_or(0.0),
+        unanswered,
     })
 }
 
-/// The SOCP's least `s` per wrench (`None` where the exact cones cannot balance it).
-pub fn exact_s(
-    contacts: &[Contact],
-    wrenches: &[Wrench],
-) -> Result<Vec<Option<f64>>, CertifyError> {
+/// The exact solver's answer for one wrench: its least `s`, `None` where the exact cones cannot
+/// balance it (certified), or why it has no verdict.
+pub type Exact = Result<Option<f64>, DistributeError>;
+
+/// The SOCP's least `s` per wrench.
+pub fn exact_s(contacts: &[Contact], wrenches: &[Wrench]) -> Vec<Exact> {
     let mut socp = sfc_socp::Native::new(contacts.to_vec());
     wrenches
         .iter()
-        .enumerate()
-        .map(|(i, w)| match socp.distribute(w) {
+        .map(|w| match socp.distribute(w) {
             Ok(d) => Ok(Some(d.s)),
-            Err(DistributeError::Infeasible) => Ok(None),
-            Err(e) => Err(CertifyError::Solve(format!("wrenches[{i}]: socp: {e}"))),
+            Err(DistributeError::Infeasible { .. }) => Ok(None),
+            Err(e) => Err(e),
         })
         .collect()
 }
@@ -206,11 +241,7 @@ pub fn recommend(
     if cells.is_empty() {
         return Err(CertifyError::EmptyGrid);
     }
-    let reference = if exact {
-        Some(exact_s(contacts, wrenches)?)
-    } else {
-        None
-    };
+    let reference = exact.then(|| exact_s(contacts, wrenches));
     let judge = |r: &CellResult| {
         if exact {
             r.excess_max.unwrap_or(f64::INFINITY)

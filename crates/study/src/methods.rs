@@ -2,6 +2,7 @@
 
 use sfc_core::{Contact, DistributeError, Distributor, Grasp, Linearization};
 use sfc_polar::Polar;
+use sfc_socp::ExactProof;
 
 /// One method of the comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,8 +54,9 @@ impl Method {
         !matches!(self, Method::Socp(_))
     }
 
-    /// The method on `contacts` with `lin` (ignored by the SOCP). Grasp-only work (primitive
-    /// wrenches, start vertices, solver set-up) is done here, outside any timing.
+    /// The method on `contacts` with `lin` (ignored by the SOCP), a linearized one lent the
+    /// exact problem's proof as the command line lends it ([`ExactProof`]). Grasp-only work
+    /// (primitive wrenches, start vertices, solver set-up) is done here, outside any timing.
     pub fn build(
         &self,
         contacts: &[Contact],
@@ -66,11 +68,23 @@ impl Method {
                 detail: e.to_string(),
             })
         };
+        let proven = |m: Box<dyn Distributor>, g: Grasp| -> Box<dyn Distributor> {
+            Box::new(ExactProof::new(m, g))
+        };
         Ok(match self {
-            Method::PolarCold => Box::new(Polar::new(grasp()?).warm_start(false)),
-            Method::PolarWarm => Box::new(Polar::new(grasp()?).warm_start(true)),
+            Method::PolarCold => {
+                let g = grasp()?;
+                proven(Box::new(Polar::new(g.clone()).warm_start(false)), g)
+            }
+            Method::PolarWarm => {
+                let g = grasp()?;
+                proven(Box::new(Polar::new(g.clone()).warm_start(true)), g)
+            }
             Method::L1lp(b) => match sfc_l1lp::backend(b, grasp()?) {
-                Some(r) => r?,
+                Some(r) => {
+                    let g = grasp()?;
+                    proven(r?, g)
+                }
                 None => {
                     return Err(DistributeError::Failed {
                         method: self.name(),

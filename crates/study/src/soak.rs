@@ -1,13 +1,19 @@
 //! The seeded soak: many hard cases ([`sfc_scenarios::hard`]) through the polar method and one
-//! l1lp backend ([`run`]), or through the exact problem's two backends, native and clarabel
-//! ([`run_exact`]), counting every disagreement (status or `s`) and every answer that fails
-//! `verify`. Cases run in parallel; each case depends only on its seed.
+//! l1lp backend ([`run`]), each lent the exact problem's proof ([`sfc_socp::ExactProof`]) as the
+//! command line lends it, with the exact solver on the same wrenches for its own counts; or
+//! through the exact problem's two backends, native and clarabel ([`run_exact`]). Every
+//! disagreement (status or `s`) and every answer that fails `verify` is listed, and every
+//! method's statuses are counted. Cases run in parallel; each case depends only on its seed.
 
 use crate::Progress;
 use rayon::prelude::*;
-use sfc_core::{DistributeError, Distribution, Distributor, Grasp, Tolerance, verify};
+use sfc_core::{
+    Contact, DistributeError, Distribution, Distributor, Grasp, Linearization, Tolerance, Wrench,
+};
 use sfc_polar::Polar;
 use sfc_scenarios::hard::{self, Family};
+use sfc_socp::ExactProof;
+use std::collections::BTreeMap;
 
 /// Relative agreement demanded of the two optima, and the `verify` tolerance (the general
 /// solvers' stated accuracy is 1e-7).
@@ -23,17 +29,42 @@ pub const FEASIBILITY: f64 = 1e-10;
 /// One case where the two methods did not agree, or an answer was wrong.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Disagreement {
-    /// The case's seed (`sfc_scenarios::hard::case(seed)` rebuilds it).
+    /// The case's seed (`sfc_scenarios::hard::case(seed)` rebuilds it), or its index in the
+    /// agreement suite ([`run_suite`]).
     pub seed: u64,
     /// Which wrench of the case.
     pub wrench: usize,
-    /// The family.
-    pub family: Family,
+    /// The case: its family (`Duplicated`, ...) or the suite's label.
+    pub case: String,
     /// What went wrong.
     pub detail: String,
 }
 
-/// What the soak found.
+/// How one method answered the soak's wrenches: the status of every point, as `sfc solve`
+/// prints it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StatusCounts {
+    /// Forces that pass `verify`.
+    pub optimal: u64,
+    /// "Cannot be balanced", with a certificate the core accepts.
+    pub infeasible: u64,
+    /// Neither forces nor a certificate.
+    pub unproven: u64,
+    /// A numerical failure, or forces that fail `verify`.
+    pub failed: u64,
+}
+
+impl StatusCounts {
+    fn add(&mut self, o: StatusCounts) {
+        self.optimal += o.optimal;
+        self.infeasible += o.infeasible;
+        self.unproven += o.unproven;
+        self.failed += o.failed;
+    }
+}
+
+/// What the soak found: the comparisons of the two methods, wrench by wrench, and each method's
+/// statuses. Built by [`SoakReport::record`] and [`SoakReport::merge`].
 #[derive(Debug, Clone, Default)]
 pub struct SoakReport {
     /// Cases (grasps) run.
@@ -65,9 +96,9 @@ pub struct SoakReport {
     /// makes up what `s` lacks, so clarabel's forces balance the wrench only up to a residual
     /// whose closing needs forces at the limit. Counted in `clarabel_wrong` too.
     pub refuted: u64,
-    /// Answers "cannot be balanced" that came without a certificate `sfc_core` accepts
+    /// Answers "cannot be balanced" whose certificate the core refuses
     /// ([`sfc_core::certifies_infeasible_linearized`], or [`sfc_core::certifies_infeasible`] for
-    /// the exact cones), summed over both methods.
+    /// the exact cones), summed over both methods: 0 is the law.
     pub uncertified: u64,
     /// Of the disagreements, polar against the l1lp backend taken as the judge: wrenches polar
     /// calls infeasible and the backend balances ("false infeasibles"), wrenches polar balances
@@ -79,6 +110,9 @@ pub struct SoakReport {
     pub false_feasible: u64,
     /// See `false_infeasible`.
     pub apart: u64,
+    /// Every method's statuses, by its name (in the linear soak also the exact solver's on the
+    /// same wrenches, `socp`, for comparison).
+    pub status: BTreeMap<String, StatusCounts>,
     /// Wrenches that neither method answers (each gives an error: no verified optimum and no
     /// accepted certificate), with both errors. Not disagreements: neither says anything the
     /// other contradicts; listed so that they are seen.
@@ -87,172 +121,311 @@ pub struct SoakReport {
     pub disagreements: Vec<Disagreement>,
 }
 
-/// An answer as the soak counts it: `Some(s)` for forces that pass `verify`, `None` for
-/// "cannot be balanced" (counted in `uncertified` unless `proven`: a certificate that
-/// `sfc_core` accepts came with it), else why not.
-fn judge(
-    contacts: &[sfc_core::Contact],
-    w: &sfc_core::Wrench,
-    r: &Result<Distribution, DistributeError>,
-    proven: bool,
-    uncertified: &mut u64,
-) -> Result<Option<f64>, String> {
-    match r {
-        Ok(d) => verify(contacts, w, d, Tolerance::uniform(SOAK_TOL))
-            .map(|_| Some(d.s))
-            .map_err(|e| format!("answer fails verify: {e}")),
-        Err(DistributeError::Infeasible) => {
-            if !proven {
-                *uncertified += 1;
-            }
-            Ok(None)
+/// One wrench's comparison of the two methods.
+enum Comparison {
+    /// Both optimal with the same `s`; `conditioned` if only within the conditioning term.
+    Equal { conditioned: bool, kappa: f64 },
+    /// Both infeasible.
+    BothInfeasible,
+    /// The exact soak: the optima differ, and clarabel's lies outside native's interval.
+    Certified,
+    /// The exact soak: clarabel wrong or without an answer, native certified (`refuted`: by
+    /// the residual its certificate weighs).
+    ClarabelWrong { refuted: bool },
+    /// Neither method answers.
+    Undecided(String),
+    /// The methods contradict each other (or an answer is wrong).
+    Disagree(Kind, String),
+}
+
+/// What kind of disagreement, polar against the l1lp backend.
+enum Kind {
+    FalseInfeasible,
+    FalseFeasible,
+    Apart,
+    Other,
+}
+
+/// A method's answer as the soak judges it.
+#[derive(Debug, Clone, PartialEq)]
+enum Judged {
+    /// Forces that pass `verify`: their `s`.
+    Optimal(f64),
+    /// "Cannot be balanced", with its certificate.
+    Infeasible(Wrench),
+    /// Neither: why (unproven, a failure, or forces that fail `verify`).
+    Error(String),
+}
+
+impl Judged {
+    fn of(contacts: &[Contact], w: &Wrench, r: &Result<Distribution, DistributeError>) -> Judged {
+        match r {
+            Ok(d) => match sfc_core::verify(contacts, w, d, Tolerance::uniform(SOAK_TOL)) {
+                Ok(_) => Judged::Optimal(d.s),
+                Err(e) => Judged::Error(format!("answer fails verify: {e}")),
+            },
+            Err(DistributeError::Infeasible { certificate }) => Judged::Infeasible(*certificate),
+            Err(e) => Judged::Error(format!("error: {e}")),
         }
-        Err(e) => Err(format!("error: {e}")),
     }
 }
 
-/// What one case contributes to the report.
-#[derive(Default)]
-struct Part {
-    n: u64,
-    opt: u64,
-    inf: u64,
-    conditioned: u64,
-    kappa_max: f64,
-    certified: u64,
-    clarabel_wrong: u64,
-    refuted: u64,
-    undecided: Vec<Disagreement>,
-    uncertified: u64,
-    false_infeasible: u64,
-    false_feasible: u64,
-    apart: u64,
-    out: Vec<Disagreement>,
+/// The status `sfc solve` would print for `r` (an answer failing `verify` is `failed`).
+fn status(
+    contacts: &[Contact],
+    w: &Wrench,
+    r: &Result<Distribution, DistributeError>,
+) -> StatusCounts {
+    let mut c = StatusCounts::default();
+    match (r, Judged::of(contacts, w, r)) {
+        (_, Judged::Optimal(_)) => c.optimal = 1,
+        (_, Judged::Infeasible(_)) => c.infeasible = 1,
+        (Err(DistributeError::Unproven { .. }), _) => c.unproven = 1,
+        _ => c.failed = 1,
+    }
+    c
 }
 
-impl Part {
-    fn merge(&mut self, p: Part) {
-        self.n += p.n;
-        self.opt += p.opt;
-        self.inf += p.inf;
+impl SoakReport {
+    /// Adds one wrench's comparison (of case `seed`, described by `case`, wrench `wrench`).
+    fn record(&mut self, seed: u64, case: &str, wrench: usize, c: Comparison) {
+        self.wrenches += 1;
+        let entry = |detail: String| Disagreement {
+            seed,
+            wrench,
+            case: case.to_string(),
+            detail,
+        };
+        match c {
+            Comparison::Equal { conditioned, kappa } => {
+                self.optimal += 1;
+                self.conditioned += u64::from(conditioned);
+                self.kappa_max = self.kappa_max.max(kappa);
+            }
+            Comparison::BothInfeasible => self.infeasible += 1,
+            Comparison::Certified => {
+                self.optimal += 1;
+                self.certified += 1;
+            }
+            Comparison::ClarabelWrong { refuted } => {
+                self.clarabel_wrong += 1;
+                self.refuted += u64::from(refuted);
+            }
+            Comparison::Undecided(detail) => self.undecided.push(entry(detail)),
+            Comparison::Disagree(kind, detail) => {
+                match kind {
+                    Kind::FalseInfeasible => self.false_infeasible += 1,
+                    Kind::FalseFeasible => self.false_feasible += 1,
+                    Kind::Apart => self.apart += 1,
+                    Kind::Other => {}
+                }
+                self.disagreements.push(entry(detail));
+            }
+        }
+    }
+
+    /// Adds a method's status on one wrench.
+    fn count(&mut self, method: &str, c: StatusCounts) {
+        self.status.entry(method.to_string()).or_default().add(c);
+    }
+
+    /// A case that could not be run at all (it is a disagreement: the soak could not compare).
+    fn not_run(&mut self, seed: u64, case: &str, detail: String) {
+        self.disagreements.push(Disagreement {
+            seed,
+            wrench: 0,
+            case: case.to_string(),
+            detail,
+        });
+    }
+
+    /// Adds another part's findings.
+    fn merge(&mut self, p: SoakReport) {
+        self.cases += p.cases;
+        self.wrenches += p.wrenches;
+        self.optimal += p.optimal;
+        self.infeasible += p.infeasible;
         self.conditioned += p.conditioned;
         self.kappa_max = self.kappa_max.max(p.kappa_max);
         self.certified += p.certified;
         self.clarabel_wrong += p.clarabel_wrong;
         self.refuted += p.refuted;
-        self.undecided.extend(p.undecided);
         self.uncertified += p.uncertified;
         self.false_infeasible += p.false_infeasible;
         self.false_feasible += p.false_feasible;
         self.apart += p.apart;
-        self.out.extend(p.out);
+        for (name, c) in p.status {
+            self.status.entry(name).or_default().add(c);
+        }
+        self.undecided.extend(p.undecided);
+        self.disagreements.extend(p.disagreements);
+    }
+
+    /// The statuses of `method` (zero if it never ran).
+    pub fn status_of(&self, method: &str) -> StatusCounts {
+        self.status.get(method).copied().unwrap_or_default()
     }
 }
 
-/// The case of `seed`, or the part that says why there is none.
-fn case_of(seed: u64) -> Result<hard::HardCase, Box<Part>> {
-    hard::case(seed).map_err(|e| {
-        Box::new(Part {
-            out: vec![Disagreement {
-                seed,
-                wrench: 0,
-                family: Family::ALL[(seed % 5) as usize],
-                detail: format!("case not built: {e}"),
-            }],
-            ..Part::default()
-        })
-    })
+/// Native against clarabel on one wrench: `n` and `c` their answers, `native` the native solver
+/// (for its certified interval of the last optimum).
+fn compare_exact(
+    contacts: &[Contact],
+    w: &Wrench,
+    n: &Result<Distribution, DistributeError>,
+    c: &Result<Distribution, DistributeError>,
+    native: &sfc_socp::Native,
+) -> Comparison {
+    let (jn, jc) = (Judged::of(contacts, w, n), Judged::of(contacts, w, c));
+    match (&jn, &jc) {
+        (Judged::Optimal(a), Judged::Optimal(b)) => {
+            if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
+                Comparison::Equal {
+                    conditioned: false,
+                    kappa: 1.0,
+                }
+            } else if native
+                .bounds()
+                .is_some_and(|(lower, upper)| *b < lower || *b > upper)
+            {
+                Comparison::Certified
+            } else {
+                Comparison::Disagree(
+                    Kind::Apart,
+                    format!("s differs: native {a:e}, clarabel {b:e}"),
+                )
+            }
+        }
+        (Judged::Infeasible(_), Judged::Infeasible(_)) => Comparison::BothInfeasible,
+        // Clarabel off, native certified: an optimum (verified, with its dual bound), or
+        // "cannot be balanced" by a certificate the core accepts, with clarabel's forces at or
+        // beyond the amplification limit that certificate proves.
+        (Judged::Optimal(_), _) if native.bounds().is_some() => {
+            Comparison::ClarabelWrong { refuted: false }
+        }
+        (Judged::Infeasible(u), other)
+            if !matches!(other, Judged::Infeasible(_))
+                && sfc_core::certifies_infeasible(contacts, w, u).is_ok() =>
+        {
+            let limit = sfc_core::MAX_AMPLIFICATION * sfc_core::wrench_size(contacts, w);
+            match (other, c) {
+                (Judged::Optimal(s), Ok(d)) if *s < limit * (1.0 - SOAK_TOL) => {
+                    if weighs_residual_at_limit(contacts, w, d, u) {
+                        Comparison::ClarabelWrong { refuted: true }
+                    } else {
+                        Comparison::Disagree(
+                            Kind::Other,
+                            format!("native infeasible, clarabel {s:e} below the limit {limit:e}"),
+                        )
+                    }
+                }
+                _ => Comparison::ClarabelWrong { refuted: false },
+            }
+        }
+        (Judged::Error(a), Judged::Error(b)) => {
+            Comparison::Undecided(format!("native {a}; clarabel {b}"))
+        }
+        (a, b) => Comparison::Disagree(Kind::Other, format!("native {a:?}, clarabel {b:?}")),
+    }
+}
+
+/// Polar against the l1lp backend (`backend` its name) on one wrench, `kappa` polar's condition
+/// number of its optimum.
+fn compare_linearized(
+    contacts: &[Contact],
+    w: &Wrench,
+    p: &Result<Distribution, DistributeError>,
+    l: &Result<Distribution, DistributeError>,
+    kappa: f64,
+    backend: &str,
+) -> Comparison {
+    match (Judged::of(contacts, w, p), Judged::of(contacts, w, l)) {
+        (Judged::Optimal(a), Judged::Optimal(b)) => {
+            let scale = a.abs().max(b.abs());
+            if (a - b).abs() <= SOAK_TOL * scale || a == b {
+                Comparison::Equal {
+                    conditioned: false,
+                    kappa,
+                }
+            } else if (a - b).abs() <= (SOAK_TOL + kappa * FEASIBILITY) * scale {
+                Comparison::Equal {
+                    conditioned: true,
+                    kappa,
+                }
+            } else {
+                Comparison::Disagree(
+                    Kind::Apart,
+                    format!("s differs: polar {a:e}, {backend} {b:e} (kappa {kappa:e})"),
+                )
+            }
+        }
+        (Judged::Infeasible(_), Judged::Infeasible(_)) => Comparison::BothInfeasible,
+        (Judged::Error(a), Judged::Error(b)) => {
+            Comparison::Undecided(format!("polar {a}; {backend} {b}"))
+        }
+        (a, b) => {
+            let kind = match (&a, &b) {
+                (Judged::Infeasible(_), Judged::Optimal(_)) => Kind::FalseInfeasible,
+                (Judged::Optimal(_), Judged::Infeasible(_)) => Kind::FalseFeasible,
+                _ => Kind::Other,
+            };
+            Comparison::Disagree(kind, format!("polar {a:?}, {backend} {b:?}"))
+        }
+    }
 }
 
 /// One hard case through the native exact solver and clarabel (at `1e-12`).
-fn one_exact(seed: u64) -> Part {
-    let case = match case_of(seed) {
-        Ok(c) => c,
-        Err(p) => return *p,
+fn one_exact(seed: u64) -> SoakReport {
+    let mut report = SoakReport {
+        cases: 1,
+        ..SoakReport::default()
     };
-    let mut part = Part::default();
-    let mut native = sfc_socp::Native::new(case.contacts.clone());
-    let mut clarabel = match sfc_socp::Clarabel::with_tolerance(case.contacts.clone(), 1e-12) {
+    let case = match hard::case(seed) {
         Ok(c) => c,
         Err(e) => {
-            part.out.push(Disagreement {
+            report.not_run(
                 seed,
-                wrench: 0,
-                family: case.family,
-                detail: format!("clarabel not built: {e}"),
-            });
-            return part;
+                &format!("{:?}", family_of(seed)),
+                format!("case not built: {e}"),
+            );
+            return report;
+        }
+    };
+    let contacts = &case.contacts;
+    let label = format!("{:?}", case.family);
+    let mut native = sfc_socp::Native::new(contacts.clone());
+    let mut clarabel = match sfc_socp::Clarabel::with_tolerance(contacts.clone(), 1e-12) {
+        Ok(c) => c,
+        Err(e) => {
+            report.not_run(seed, &label, format!("clarabel not built: {e}"));
+            return report;
         }
     };
     for (i, w) in case.wrenches.iter().enumerate() {
-        part.n += 1;
         let n = native.distribute(w);
         let c = clarabel.distribute(w);
-        let mut push = |detail: String| {
-            part.out.push(Disagreement {
-                seed,
-                wrench: i,
-                family: case.family,
-                detail,
-            })
-        };
-        let exact = |u: Option<sfc_core::Wrench>| {
-            u.is_some_and(|u| sfc_core::certifies_infeasible(&case.contacts, w, &u).is_ok())
-        };
-        let (pn, pc) = (exact(native.certificate()), exact(clarabel.certificate()));
-        let (jn, jc) = (
-            judge(&case.contacts, w, &n, pn, &mut part.uncertified),
-            judge(&case.contacts, w, &c, pc, &mut part.uncertified),
-        );
-        match (jn, jc) {
-            (Ok(Some(a)), Ok(Some(b))) => {
-                if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
-                    part.opt += 1;
-                } else if native
-                    .bounds()
-                    .is_some_and(|(lower, upper)| b < lower || b > upper)
-                {
-                    part.opt += 1;
-                    part.certified += 1;
-                } else {
-                    push(format!("s differs: native {a:e}, clarabel {b:e}"));
-                }
-            }
-            (Ok(None), Ok(None)) => part.inf += 1,
-            // Clarabel off, native certified: an optimum (verified, with its dual bound), or
-            // "cannot be balanced" by a certificate the core accepts, with clarabel's forces at
-            // or beyond the amplification limit that certificate proves.
-            (Ok(Some(_)), _) if native.bounds().is_some() => part.clarabel_wrong += 1,
-            (Ok(None), b)
-                if native.certificate().is_some_and(|u| {
-                    sfc_core::certifies_infeasible(&case.contacts, w, &u).is_ok()
-                }) && matches!(b, Err(_) | Ok(Some(_))) =>
-            {
-                let limit = sfc_core::MAX_AMPLIFICATION * sfc_core::wrench_size(&case.contacts, w);
-                match (b, &c, native.certificate()) {
-                    (Ok(Some(s)), Ok(d), Some(u)) if s < limit * (1.0 - SOAK_TOL) => {
-                        if weighs_residual_at_limit(&case.contacts, w, d, &u) {
-                            part.refuted += 1;
-                            part.clarabel_wrong += 1;
-                        } else {
-                            push(format!(
-                                "native infeasible, clarabel {s:e} below the limit {limit:e}"
-                            ));
-                        }
-                    }
-                    _ => part.clarabel_wrong += 1,
-                }
-            }
-            (Err(a), Err(b)) => part.undecided.push(Disagreement {
-                seed,
-                wrench: i,
-                family: case.family,
-                detail: format!("native {a}; clarabel {b}"),
-            }),
-            (a, b) => push(format!("native {a:?}, clarabel {b:?}")),
-        }
+        report.uncertified += u64::from(refused(&n, |u| {
+            sfc_core::certifies_infeasible(contacts, w, u).is_err()
+        }));
+        report.uncertified += u64::from(refused(&c, |u| {
+            sfc_core::certifies_infeasible(contacts, w, u).is_err()
+        }));
+        report.count("socp", status(contacts, w, &n));
+        report.count("socp-clarabel", status(contacts, w, &c));
+        let comparison = compare_exact(contacts, w, &n, &c, &native);
+        report.record(seed, &label, i, comparison);
     }
-    part
+    report
+}
+
+/// The family of `seed`, as [`hard::case`] chooses it.
+fn family_of(seed: u64) -> Family {
+    Family::ALL[(seed % Family::ALL.len() as u64) as usize]
+}
+
+/// Whether `r` says "cannot be balanced" with a certificate that `refuses` (the core's check).
+fn refused(r: &Result<Distribution, DistributeError>, refuses: impl Fn(&Wrench) -> bool) -> bool {
+    matches!(r, Err(DistributeError::Infeasible { certificate }) if refuses(certificate))
 }
 
 /// Whether the certificate `u` (accepted: `-w^T u` at the amplification limit) refutes the
@@ -261,10 +434,10 @@ fn one_exact(seed: u64) -> Part {
 /// (`-r^T u >= -w^T u - s`, to a relative `SOAK_TOL` of `-w^T u`), the forces' own pairing with
 /// `u` staying within `s` (`sum_i f_i^T (G_i^T u) <= s`, as the cones promise).
 fn weighs_residual_at_limit(
-    contacts: &[sfc_core::Contact],
-    w: &sfc_core::Wrench,
+    contacts: &[Contact],
+    w: &Wrench,
     d: &Distribution,
-    u: &sfc_core::Wrench,
+    u: &Wrench,
 ) -> bool {
     let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
     let mut r = [0.0; 6];
@@ -283,46 +456,8 @@ fn weighs_residual_at_limit(
     paired <= d.s + slack && weighed >= objective - d.s - slack
 }
 
-fn one(seed: u64, backend: &str) -> Part {
-    let mut out = Vec::new();
-    let (mut n, mut opt, mut inf, mut conditioned, mut kappa_max) = (0, 0, 0, 0, 0.0_f64);
-    let mut uncertified = 0;
-    let case = match hard::case(seed) {
-        Ok(c) => c,
-        Err(e) => {
-            out.push(Disagreement {
-                seed,
-                wrench: 0,
-                family: Family::ALL[(seed % 5) as usize],
-                detail: format!("case not built: {e}"),
-            });
-            return Part {
-                out,
-                ..Part::default()
-            };
-        }
-    };
-    let mut push = |wrench: usize, detail: String| {
-        out.push(Disagreement {
-            seed,
-            wrench,
-            family: case.family,
-            detail,
-        })
-    };
-    let g = match Grasp::new(case.contacts.clone(), case.lin) {
-        Ok(g) => g,
-        Err(e) => {
-            push(0, format!("grasp not built: {e}"));
-            return Part {
-                out,
-                ..Part::default()
-            };
-        }
-    };
-    let mut polar = Polar::new(g.clone());
-    let (mut false_infeasible, mut false_feasible, mut apart) = (0, 0, 0);
-    let mut undecided = Vec::new();
+/// The l1lp method on `backend` (or the raw HiGHS comparator), lent the exact problem's proof.
+fn linearized_backend(backend: &str, g: &Grasp) -> Result<Box<dyn Distributor>, String> {
     let built = match backend {
         #[cfg(feature = "highs")]
         "highs-raw" => Some(Ok(
@@ -330,95 +465,122 @@ fn one(seed: u64, backend: &str) -> Part {
         )),
         _ => sfc_l1lp::backend(backend, g.clone()),
     };
-    let mut lp: Box<dyn Distributor> = match built {
-        Some(Ok(b)) => b,
-        Some(Err(e)) => {
-            push(0, format!("{backend} not built: {e}"));
-            return Part {
-                out,
-                ..Part::default()
+    match built {
+        Some(Ok(b)) => Ok(Box::new(ExactProof::new(b, g.clone()))),
+        Some(Err(e)) => Err(format!("{backend} not built: {e}")),
+        None => Err(format!("{backend} is not compiled in")),
+    }
+}
+
+/// One hard case through polar and the l1lp `backend` (both lent the exact problem's proof), and
+/// the exact solver for its statuses on the same wrenches.
+fn one(seed: u64, backend: &str) -> SoakReport {
+    match hard::case(seed) {
+        Ok(case) => linearized_case(
+            seed,
+            &format!("{:?}", case.family),
+            &case.contacts,
+            case.lin,
+            &case.wrenches,
+            backend,
+        ),
+        Err(e) => {
+            let mut report = SoakReport {
+                cases: 1,
+                ..SoakReport::default()
             };
+            report.not_run(
+                seed,
+                &format!("{:?}", family_of(seed)),
+                format!("case not built: {e}"),
+            );
+            report
         }
-        None => {
-            push(0, format!("{backend} is not compiled in"));
-            return Part {
-                out,
-                ..Part::default()
-            };
+    }
+}
+
+/// One grasp (`seed`, described by `label`) through polar and the l1lp `backend`, each lent the
+/// exact problem's proof, with the exact solver's statuses on the same wrenches.
+fn linearized_case(
+    seed: u64,
+    label: &str,
+    contacts: &[Contact],
+    lin: Linearization,
+    wrenches: &[Wrench],
+    backend: &str,
+) -> SoakReport {
+    let mut report = SoakReport {
+        cases: 1,
+        ..SoakReport::default()
+    };
+    let g = match Grasp::new(contacts.to_vec(), lin) {
+        Ok(g) => g,
+        Err(e) => {
+            report.not_run(seed, label, format!("grasp not built: {e}"));
+            return report;
         }
     };
-    for (i, w) in case.wrenches.iter().enumerate() {
-        n += 1;
-        let linearized = |u: Option<sfc_core::Wrench>| {
-            u.is_some_and(|u| sfc_core::certifies_infeasible_linearized(&g, w, &u).is_ok())
-        };
-        let rp = polar.distribute(w);
-        let p = judge(
-            g.contacts(),
-            w,
-            &rp,
-            linearized(polar.certificate()),
-            &mut uncertified,
-        );
-        let kappa = polar.condition();
-        let rl = lp.distribute(w);
-        let l = judge(
-            g.contacts(),
-            w,
-            &rl,
-            linearized(lp.certificate()),
-            &mut uncertified,
-        );
-        match (p, l) {
-            (Ok(Some(a)), Ok(Some(b))) => {
-                let scale = a.abs().max(b.abs());
-                kappa_max = kappa_max.max(kappa);
-                if (a - b).abs() <= SOAK_TOL * scale || a == b {
-                    opt += 1;
-                } else if (a - b).abs() <= (SOAK_TOL + kappa * FEASIBILITY) * scale {
-                    opt += 1;
-                    conditioned += 1;
-                } else {
-                    apart += 1;
-                    push(
-                        i,
-                        format!("s differs: polar {a:e}, {backend} {b:e} (kappa {kappa:e})"),
-                    );
-                }
-            }
-            (Ok(None), Ok(None)) => inf += 1,
-            (Err(a), Err(b)) => undecided.push(Disagreement {
-                seed,
-                wrench: i,
-                family: case.family,
-                detail: format!("polar {a}; {backend} {b}"),
-            }),
-            (p, l) => {
-                match (&p, &l) {
-                    (Ok(None), Ok(Some(_))) => false_infeasible += 1,
-                    (Ok(Some(_)), Ok(None)) => false_feasible += 1,
-                    _ => {}
-                }
-                push(i, format!("polar {p:?}, {backend} {l:?}"))
-            }
+    let mut lp = match linearized_backend(backend, &g) {
+        Ok(lp) => lp,
+        Err(e) => {
+            report.not_run(seed, label, e);
+            return report;
         }
+    };
+    let mut polar = ExactProof::new(Polar::new(g.clone()), g.clone());
+    let mut exact = sfc_socp::Native::new(contacts.to_vec());
+    for (i, w) in wrenches.iter().enumerate() {
+        let rp = polar.distribute(w);
+        let kappa = polar.method().condition();
+        let rl = lp.distribute(w);
+        for r in [&rp, &rl] {
+            report.uncertified += u64::from(refused(r, |u| {
+                sfc_core::certifies_infeasible_linearized(&g, w, u).is_err()
+            }));
+        }
+        report.count("polar", status(contacts, w, &rp));
+        report.count(lp.name(), status(contacts, w, &rl));
+        report.count("socp", status(contacts, w, &exact.distribute(w)));
+        let comparison = compare_linearized(contacts, w, &rp, &rl, kappa, backend);
+        report.record(seed, label, i, comparison);
     }
-    Part {
-        n,
-        opt,
-        inf,
-        conditioned,
-        kappa_max,
-        certified: 0,
-        clarabel_wrong: 0,
-        refuted: 0,
-        undecided,
-        uncertified,
-        false_infeasible,
-        false_feasible,
-        apart,
-        out,
+    report
+}
+
+/// The agreement suite (`sfc_scenarios::suite`: the flask in both soft models, `random`
+/// seeded random grasps, the rings) through polar and `backend`, as [`run`] runs the hard
+/// cases; a case's `seed` is its index in the suite.
+pub fn run_suite(random: u64, backend: &str, progress: &dyn Progress) -> SoakReport {
+    let mut cases = sfc_scenarios::suite::flask_cases();
+    cases.extend(sfc_scenarios::suite::random_cases(random));
+    cases.extend(sfc_scenarios::suite::ring_cases());
+    progress.stage(
+        &format!("soak: the agreement suite through polar and l1lp-{backend}"),
+        cases.len() as u64,
+    );
+    let parts: Vec<SoakReport> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let part = match Linearization::new(c.j, c.k) {
+                Ok(lin) => {
+                    linearized_case(i as u64, &c.label, &c.contacts, lin, &c.wrenches, backend)
+                }
+                Err(e) => {
+                    let mut r = SoakReport::default();
+                    r.not_run(i as u64, &c.label, format!("linearization: {e}"));
+                    r
+                }
+            };
+            progress.tick();
+            part
+        })
+        .collect();
+    let mut report = SoakReport::default();
+    for p in parts {
+        report.merge(p);
     }
+    report
 }
 
 /// Runs seeds `first..first + cases` through polar and `backend`.
@@ -437,17 +599,17 @@ fn run_with(
     first: u64,
     cases: u64,
     progress: &dyn Progress,
-    one: &(dyn Fn(u64) -> Part + Sync),
+    one: &(dyn Fn(u64) -> SoakReport + Sync),
 ) -> SoakReport {
     let chunk = 256u64;
     let starts: Vec<u64> = (0..cases.div_ceil(chunk))
         .map(|c| first + c * chunk)
         .collect();
-    let parts: Vec<Part> = starts
+    let parts: Vec<SoakReport> = starts
         .par_iter()
         .map(|&s| {
             let end = (s + chunk).min(first + cases);
-            let mut acc = Part::default();
+            let mut acc = SoakReport::default();
             for seed in s..end {
                 acc.merge(one(seed));
                 progress.tick();
@@ -455,29 +617,11 @@ fn run_with(
             acc
         })
         .collect();
-    let mut report = SoakReport {
-        cases,
-        ..SoakReport::default()
-    };
-    let mut all = Part::default();
+    let mut report = SoakReport::default();
     for p in parts {
-        all.merge(p);
+        report.merge(p);
     }
-    report.wrenches = all.n;
-    report.optimal = all.opt;
-    report.infeasible = all.inf;
-    report.conditioned = all.conditioned;
-    report.kappa_max = all.kappa_max;
-    report.certified = all.certified;
-    report.clarabel_wrong = all.clarabel_wrong;
-    report.refuted = all.refuted;
-    report.undecided = all.undecided;
     report.undecided.sort_by_key(|d| (d.seed, d.wrench));
-    report.uncertified = all.uncertified;
-    report.false_infeasible = all.false_infeasible;
-    report.false_feasible = all.false_feasible;
-    report.apart = all.apart;
-    report.disagreements = all.out;
     report.disagreements.sort_by_key(|d| (d.seed, d.wrench));
     report
 }

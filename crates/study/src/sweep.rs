@@ -14,7 +14,7 @@ use sfc_core::{
 };
 use sfc_polar::Polar;
 use sfc_scenarios::generate::ModelKind;
-use sfc_socp::Native;
+use sfc_socp::{ExactProof, Native};
 
 /// Every returned answer is checked with [`verify`] at this relative tolerance: loose enough for
 /// every backend's stated accuracy (clarabel's 1e-7), tight enough that a wrong answer is counted.
@@ -84,7 +84,7 @@ pub fn exact(set: &Set) -> Exact {
                 match socp.distribute_checked(&inst.contacts, w) {
                     Answer::Solved(d) => *o = Some(d.s),
                     Answer::Infeasible => inf += 1,
-                    Answer::Failed => fail += 1,
+                    Answer::Unproven | Answer::Failed => fail += 1,
                 }
             }
             (out, inf, fail)
@@ -208,7 +208,9 @@ pub fn crosscheck(sets: &[Set]) -> Vec<CrossCheck> {
 enum Answer {
     Solved(Distribution),
     Infeasible,
-    /// An error other than infeasibility, or an answer that fails [`verify`].
+    /// Neither forces nor a certificate ([`DistributeError::Unproven`]).
+    Unproven,
+    /// Another error, or an answer that fails [`verify`].
     Failed,
 }
 
@@ -228,7 +230,8 @@ fn judge(contacts: &[Contact], w: &Wrench, r: Result<Distribution, DistributeErr
             Answer::Solved(d)
         }
         Ok(_) => Answer::Failed,
-        Err(DistributeError::Infeasible) => Answer::Infeasible,
+        Err(DistributeError::Infeasible { .. }) => Answer::Infeasible,
+        Err(DistributeError::Unproven { .. }) => Answer::Unproven,
         Err(_) => Answer::Failed,
     }
 }
@@ -277,8 +280,12 @@ pub struct SweepRow {
     pub step4_corrections: u64,
     /// Solves behind `step4_corrections` and the accuracy columns.
     pub solves: usize,
-    /// Answers that were errors other than infeasibility, or failed [`verify`] at [`VERIFY_TOL`].
+    /// Answers that were errors other than infeasibility and "unproven", or failed [`verify`]
+    /// at [`VERIFY_TOL`] (the status `failed`).
     pub failures: usize,
+    /// Answers "unproven": neither forces nor a certificate that there are none, after the
+    /// exact problem's proof was tried ([`sfc_socp::ExactProof`]).
+    pub unproven: usize,
     /// The certified gap `s / s_lower - 1` (the polar method on the circumscribed cones
     /// gives `s_lower`, no SOCP needed), over the wrenches of the accuracy pass that the
     /// circumscribed cones balance: median (polar rows only).
@@ -301,6 +308,7 @@ struct Tally {
     step4: u64,
     solves: usize,
     failures: usize,
+    unproven: usize,
 }
 
 impl Tally {
@@ -323,6 +331,7 @@ impl Tally {
                     self.excess.push(f64::INFINITY);
                 }
             }
+            Answer::Unproven => self.unproven += 1,
             Answer::Failed => self.failures += 1,
         }
     }
@@ -374,6 +383,7 @@ fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRo
         step4_corrections: tally.step4,
         solves: tally.solves,
         failures: tally.failures,
+        unproven: tally.unproven,
         gap_median: cell.and(stats::median(&tally.gaps)),
         gap_max: cell.and(stats::max(&tally.gaps)),
         bracket_violations: tally.bracket_violations,
@@ -389,7 +399,7 @@ fn accuracy(set: &Set, exact: &Exact, cell: &Cell) -> Tally {
             tally.solves += inst.wrenches.len();
             continue;
         };
-        let mut polar = Polar::new(grasp).warm_start(false);
+        let mut polar = ExactProof::new(Polar::new(grasp.clone()).warm_start(false), grasp);
         let mut outer = Grasp::new(inst.contacts.clone(), cell.lin.circumscribed())
             .ok()
             .map(|g| Polar::new(g).warm_start(false));
@@ -415,7 +425,7 @@ fn accuracy(set: &Set, exact: &Exact, cell: &Cell) -> Tally {
                         tally.gaps.push(f64::INFINITY)
                     }
                     // Certified infeasible: the exact cones must not balance it either.
-                    (Err(sfc_core::DistributeError::Infeasible), _) if e.is_some() => {
+                    (Err(sfc_core::DistributeError::Infeasible { .. }), _) if e.is_some() => {
                         tally.bracket_violations += 1;
                     }
                     _ => {}
@@ -512,6 +522,7 @@ pub fn run(
                     row(set, Some(cell), method, &t)
                 };
                 r.failures = r.failures.max(t.failures);
+                r.unproven = r.unproven.max(t.unproven);
                 if !method.counts_iterations() {
                     r.iterations_median = None;
                 }

@@ -51,9 +51,14 @@ fn check(set: &Set, exact: &sweep::Exact, lin: Linearization) -> (usize, f64) {
                 (Bracketed::Undecided { s_lower }, Some(se)) => {
                     assert!(*s_lower <= se + TOL * se.abs(), "{label}");
                 }
-                (Bracketed::Infeasible, Some(se)) => {
+                (Bracketed::Infeasible { .. }, Some(se)) => {
                     panic!("{label}: the outer cones cannot balance what the exact ones do ({se})")
                 }
+                // The circumscribed cones' certificate proves the exact cones cannot either.
+                (Bracketed::Infeasible { certificate }, None) => assert!(
+                    sfc_core::certifies_infeasible(&inst.contacts, w, certificate).is_ok(),
+                    "{label}: the outer cones' certificate is refused on the exact cones"
+                ),
                 (_, None) => assert!(
                     !matches!(got, Bracketed::Balanced { .. }),
                     "{label}: balanced by the inscribed cones, not by the exact ones"
@@ -114,9 +119,14 @@ fn recommend_on_the_flask_is_right_and_cheapest() {
     let r = certify::recommend(&s.contacts, &s.wrenches, 0.01, false, limits).expect("found");
     assert!(r.cell.gap_max <= 0.01);
     // The truth, by the SOCP.
-    let exact = certify::exact_s(&s.contacts, &s.wrenches).expect("socp");
+    let exact = certify::exact_s(&s.contacts, &s.wrenches);
+    assert!(
+        exact.iter().all(Result::is_ok),
+        "the exact solver answers every flask point"
+    );
     let checked =
         certify::evaluate(&s.contacts, &s.wrenches, r.cell.lin, Some(&exact)).expect("evaluates");
+    assert_eq!(checked.unanswered.count, 0);
     let excess = checked.excess_max.expect("with the SOCP");
     assert!(excess <= 0.01, "true excess {excess}");
     assert!(excess <= r.cell.gap_max + TOL, "the gap bounds the excess");

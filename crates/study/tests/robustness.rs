@@ -9,7 +9,9 @@
 //!   (`DistributeError::Failed`), never a wrong number or a wrong "infeasible";
 //! - socp `s` <= polar `s` (the linearized cones are inscribed), and a wrench the exact cones
 //!   cannot balance the linearized ones cannot either;
-//! - every answer passes `verify()`;
+//! - every answer passes `verify()`, and every "cannot be balanced" carries a certificate that the
+//!   core's check accepts (`certifies_infeasible_linearized` for the linearized cones,
+//!   `certifies_infeasible` for the exact ones);
 //! - `s` scales exactly with the wrench, and is invariant under a change of the unit of length.
 
 use proptest::prelude::*;
@@ -35,8 +37,12 @@ fn config() -> Config {
     }
 }
 
+/// `Some(s)` for forces that verify, `None` for "cannot be balanced" (proven by a certificate
+/// the core accepts, on `grasp`'s linearized cones, or on the exact cones without one) or
+/// "unproven"; else why not.
 fn s_of(
     contacts: &[Contact],
+    grasp: Option<&Grasp>,
     w: &Wrench,
     r: Result<Distribution, DistributeError>,
 ) -> Result<Option<f64>, String> {
@@ -44,7 +50,16 @@ fn s_of(
         Ok(d) => verify(contacts, w, &d, Tolerance::uniform(TOL))
             .map(|_| Some(d.s))
             .map_err(|e| format!("fails verify: {e}")),
-        Err(DistributeError::Infeasible | DistributeError::Unproven { .. }) => Ok(None),
+        Err(DistributeError::Infeasible { certificate }) => {
+            let checked = match grasp {
+                Some(g) => sfc_core::certifies_infeasible_linearized(g, w, &certificate),
+                None => sfc_core::certifies_infeasible(contacts, w, &certificate),
+            };
+            checked
+                .map(|()| None)
+                .map_err(|e| format!("certificate refused: {e}"))
+        }
+        Err(DistributeError::Unproven { .. }) => Ok(None),
         Err(e) => Err(e.to_string()),
     }
 }
@@ -83,15 +98,18 @@ proptest! {
         let mut simplex = MicroLp::new(g.clone());
         let mut socp = Native::new(case.contacts.clone());
         for (i, w) in case.wrenches.iter().enumerate() {
-            let p = s_of(&case.contacts, w, polar.distribute(w));
-            let l = s_of(&case.contacts, w, lp.distribute(w));
+            let p = s_of(&case.contacts, Some(&g), w, polar.distribute(w));
+            let l = s_of(&case.contacts, Some(&g), w, lp.distribute(w));
             let x = simplex.distribute(w);
-            let e = s_of(&case.contacts, w, socp.distribute(w));
+            let e = s_of(&case.contacts, None, w, socp.distribute(w));
             let p = p.map_err(|e| TestCaseError::fail(format!("{:?} wrench {i}: polar {e}", case.family)))?;
             let l = l.map_err(|e| TestCaseError::fail(format!("{:?} wrench {i}: clarabel {e}", case.family)))?;
             match (&x, p) {
                 (Err(DistributeError::Failed { .. }), _) => {}
-                (Err(DistributeError::Infeasible | DistributeError::Unproven { .. }), None) => {}
+                (Err(DistributeError::Infeasible { certificate }), None) => {
+                    prop_assert!(sfc_core::certifies_infeasible_linearized(&g, w, certificate).is_ok(), "{:?} wrench {i}: microlp's certificate refused", case.family);
+                }
+                (Err(DistributeError::Unproven { .. }), None) => {}
                 (Ok(d), Some(a)) => {
                     prop_assert!(close(d.s, a, TOL), "{:?} wrench {i}: microlp {:e} polar {a:e}", case.family, d.s);
                     prop_assert!(verify(&case.contacts, w, d, Tolerance::uniform(TOL)).is_ok(), "{:?} wrench {i}: microlp fails verify", case.family);
@@ -123,19 +141,19 @@ proptest! {
         let scaled = rescaled(&case.contacts, c);
         let gu = Grasp::new(scaled.clone(), case.lin).expect("valid");
         let mut polar = Polar::new(g.clone());
-        let mut unit = Polar::new(gu);
+        let mut unit = Polar::new(gu.clone());
         for (i, w) in case.wrenches.iter().enumerate() {
-            let Ok(Some(s)) = s_of(&case.contacts, w, polar.distribute(w)) else { continue };
+            let Ok(Some(s)) = s_of(&case.contacts, Some(&g), w, polar.distribute(w)) else { continue };
             // Scaling the wrench scales s.
             let ws = w * c;
-            match s_of(&case.contacts, &ws, polar.distribute(&ws)) {
+            match s_of(&case.contacts, Some(&g), &ws, polar.distribute(&ws)) {
                 Ok(Some(sc)) => prop_assert!(close(sc, c * s, 1e-9), "{:?} wrench {i}: s(cw) = {sc:e}, c s(w) = {:e}", case.family, c * s),
                 other => prop_assert!(false, "{:?} wrench {i}: s(cw): {other:?}", case.family),
             }
             // Lengths times c: moments times c, forces unchanged, s unchanged, up to the LP's
             // conditioning (friction over six decades: 1e-8 seen, 1e-7 allowed).
             let wu = Wrench::new(w[0], w[1], w[2], w[3] * c, w[4] * c, w[5] * c);
-            match s_of(&scaled, &wu, unit.distribute(&wu)) {
+            match s_of(&scaled, Some(&gu), &wu, unit.distribute(&wu)) {
                 Ok(Some(su)) => prop_assert!(close(su, s, 1e-7), "{:?} wrench {i}: s in the new unit {su:e}, was {s:e}", case.family),
                 other => prop_assert!(false, "{:?} wrench {i}: new unit: {other:?}", case.family),
             }
@@ -154,10 +172,10 @@ fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
         let mut polar = Polar::new(g.clone());
         let mut lp = Clarabel::new(g.clone()).expect("builds");
-        let mut simplex = MicroLp::new(g);
+        let mut simplex = MicroLp::new(g.clone());
         for w in &case.wrenches {
-            let p = s_of(&case.contacts, w, polar.distribute(w)).expect("polar answers");
-            let l = s_of(&case.contacts, w, lp.distribute(w)).expect("clarabel answers");
+            let p = s_of(&case.contacts, Some(&g), w, polar.distribute(w)).expect("polar answers");
+            let l = s_of(&case.contacts, Some(&g), w, lp.distribute(w)).expect("clarabel answers");
             match (p, l) {
                 (Some(a), Some(b)) => assert!(close(a, b, TOL), "seed {seed}: {a:e} {b:e}"),
                 (None, None) => {}
@@ -166,7 +184,10 @@ fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
             match (simplex.distribute(w), p) {
                 (Ok(d), Some(a)) => assert!(close(d.s, a, TOL), "seed {seed}: microlp {:e}", d.s),
                 (Err(DistributeError::Failed { .. }), _)
-                | (Err(DistributeError::Infeasible | DistributeError::Unproven { .. }), None) => {}
+                | (
+                    Err(DistributeError::Infeasible { .. } | DistributeError::Unproven { .. }),
+                    None,
+                ) => {}
                 other => panic!("seed {seed}: microlp {other:?}"),
             }
         }
@@ -195,7 +216,7 @@ fn fuzz_crash_00c9e407_huge_mu_balances_or_refuses() {
                 verify(&s.contacts, w, &d, Tolerance::uniform(TOL))
             ),
             Err(
-                DistributeError::Infeasible
+                DistributeError::Infeasible { .. }
                 | DistributeError::Unproven { .. }
                 | DistributeError::Failed { .. },
             ) => {}
@@ -261,7 +282,7 @@ fn soak_seeds_against_highs_polar_verifies_and_agrees_with_clarabel() {
         let case = hard::case(seed).expect("valid");
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
         let mut polar = Polar::new(g.clone());
-        let mut lp = Clarabel::new(g).expect("builds");
+        let mut lp = Clarabel::new(g.clone()).expect("builds");
         for (i, w) in case.wrenches.iter().enumerate() {
             let got = polar.distribute(w);
             if (seed, i) == (264_974, 0) {
@@ -269,13 +290,14 @@ fn soak_seeds_against_highs_polar_verifies_and_agrees_with_clarabel() {
                     matches!(got, Err(DistributeError::Failed { .. })),
                     "{got:?}"
                 );
-                let b = s_of(&case.contacts, w, lp.distribute(w)).expect("clarabel answers");
+                let b =
+                    s_of(&case.contacts, Some(&g), w, lp.distribute(w)).expect("clarabel answers");
                 assert!(b.is_some_and(|b| close(b, 4089.382, 1e-6)), "{b:?}");
                 continue;
             }
-            let p = s_of(&case.contacts, w, got)
+            let p = s_of(&case.contacts, Some(&g), w, got)
                 .unwrap_or_else(|e| panic!("seed {seed} wrench {i}: polar {e}"));
-            match (p, s_of(&case.contacts, w, lp.distribute(w))) {
+            match (p, s_of(&case.contacts, Some(&g), w, lp.distribute(w))) {
                 (Some(a), Ok(Some(b))) => {
                     assert!(
                         close(a, b, TOL + 1e-10 * polar.condition()),

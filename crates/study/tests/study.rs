@@ -55,6 +55,7 @@ fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
     assert!(!rows.is_empty());
     for r in &rows {
         assert_eq!(r.failures, 0, "{r:?}");
+        assert_eq!(r.unproven, 0, "{r:?}");
         // The inscribed cones of different J are not nested, so a grasp that is force-closure
         // at J = 3 may not be at J = 4: such wrenches count as infinite excess.
         if r.infeasible > 0 {
@@ -163,6 +164,7 @@ fn row(j: usize, edges: usize, p95: f64, time: f64) -> SweepRow {
         step4_corrections: 0,
         solves: 10,
         failures: 0,
+        unproven: 0,
         gap_median: Some(p95),
         gap_max: Some(p95 * 3.0),
         bracket_violations: 0,

@@ -9,8 +9,9 @@ Answers and error messages are the command line's own: both go through the same 
     sol = sfc.Grasp(flask["contacts"]).solve(np.array(flask["wrenches"]), j=10, k=1)
     sol.s, sol.forces.shape   # (301,), (301, 3, 4)
 
-Bad input raises ValueError with a message naming the field or argument; a method's failure on
-valid input raises RuntimeError.
+Bad input raises ValueError with a message naming the field or argument. A valid array is always
+answered: a row that a method cannot decide has the status "unproven" (or "failed"), with its
+message in `Solution.error`, and costs no other row its answer.
 """
 
 import json as _json
@@ -140,10 +141,11 @@ class Grasp:
         wrenches [fx, fy, fz, mx, my, mz] (N, N mm), as `sfc solve --method METHOD --j J --k K
         [--backend B] [--bracket]` gives them.
 
-        Returns a `Solution`: `s` (n,) with NaN where infeasible, `forces` (n, m, 4)
+        Returns a `Solution`: `s` (n,) with NaN where not optimal, `forces` (n, m, 4)
         ([f_n, f_o, f_t, f_s] per contact), `time_ns` (n,) (the solver's own clock), `status`
-        ("optimal" / "infeasible"), `certificate` (n, 6), `iterations`, `pivots`, and with
-        `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
+        ("optimal", "infeasible", "unproven" or "failed" per row), `error` (the method's message
+        where unproven or failed, else None), `certificate` (n, 6), `iterations`, `pivots`, and
+        with `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
         return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket))
 
     def closure(self, j=10, k=2):

@@ -457,8 +457,6 @@ pub struct Native {
     warm_ready: bool,
     /// Warm or cold, by the mean iterations of each.
     start: StartChoice,
-    /// The last infeasible wrench's certificate, in the original units.
-    certificate: Option<Wrench>,
     /// The main path: Newton's method on the optimum's active set (`None` where the rows do not
     /// span `u`-space; every solve then runs the interior-point method).
     active: Option<active::ActiveSet>,
@@ -548,7 +546,6 @@ impl Native {
             warm: true,
             warm_ready: false,
             start: StartChoice::default(),
-            certificate: None,
         }
     }
 
@@ -606,17 +603,16 @@ impl Native {
     /// "Cannot be balanced" on the evidence of `y`, a point of the polar set (in the iteration's
     /// coordinates) whose objective reaches the amplification limit, if [`Native::prove`]
     /// proves it; otherwise the decision is not proven: [`DistributeError::Unproven`].
-    fn infeasible(&mut self, w_ext: &Wrench, y: &V6, c: &V6, goal: &ipm::Goal) -> DistributeError {
-        if self.prove(w_ext, Some(y), c, goal) {
-            DistributeError::Infeasible
-        } else {
-            DistributeError::Unproven {
+    fn infeasible(&self, w_ext: &Wrench, y: &V6, c: &V6, goal: &ipm::Goal) -> DistributeError {
+        match self.prove(w_ext, Some(y), c, goal) {
+            Some(certificate) => DistributeError::Infeasible { certificate },
+            None => DistributeError::Unproven {
                 method: "socp".to_string(),
-            }
+            },
         }
     }
 
-    /// Looks for the certificate of "cannot be balanced" and keeps it if the core accepts it
+    /// The certificate of "cannot be balanced", if one that the core accepts is found
     /// ([`sfc_core::exact_certificate`]): first `y` if given (the interior point's point at the
     /// limit), back in the original units (`u = D x` has the loads of `y`, and `-w_ext^T u =
     /// scale c^T y`) and scaled onto the exact polar set, else (given or not) the core's own
@@ -624,19 +620,17 @@ impl Native {
     /// ([`Native::bounded_point`]) in boxes grown by what each one's optimum lacks of the limit,
     /// until the objective stops growing with the box (the polar set is bounded in the
     /// objective's direction: the wrench can be balanced).
-    fn prove(&mut self, w_ext: &Wrench, y: Option<&V6>, c: &V6, goal: &ipm::Goal) -> bool {
+    fn prove(&self, w_ext: &Wrench, y: Option<&V6>, c: &V6, goal: &ipm::Goal) -> Option<Wrench> {
         let hint = y.map(|y| self.original_units(y));
-        self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, hint.as_slice());
+        if let Some(u) = sfc_core::exact_certificate(&self.contacts, w_ext, hint.as_slice()) {
+            return Some(u);
+        }
         let (mut size, mut last) = (BOX_START, 0.0);
         for _ in 0..BOX_TRIES {
-            if self.certificate.is_some() {
-                break;
-            }
             match self.bounded_point(c, goal, size) {
                 Some(Ok(y)) => {
                     let u = self.original_units(&y);
-                    self.certificate = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
-                    break;
+                    return sfc_core::exact_certificate(&self.contacts, w_ext, &[u]);
                 }
                 // Along a ray the objective grows with the box: the next box is as much larger
                 // as the limit asks, and more, so that the point found is well inside the
@@ -648,7 +642,7 @@ impl Native {
                 _ => break,
             }
         }
-        self.certificate.is_some()
+        None
     }
 
     /// The blocks of the bounded problem: the polar set cut by the box `|x_i| <= size *
@@ -911,12 +905,6 @@ impl Distributor for Native {
         "socp"
     }
 
-    /// The certificate of the last wrench found infeasible: a `u` (in the wrench's dual units,
-    /// `1/N` and `1/(N mm)`) in the exact polar set with `-w_ext^T u >= MAX_AMPLIFICATION |D w_ext|`.
-    fn certificate(&self) -> Option<Wrench> {
-        self.certificate
-    }
-
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         let mut answer = self.decide(w_ext);
         if let Ok(d) = &mut answer {
@@ -935,7 +923,6 @@ impl Native {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
-        self.certificate = None;
         self.bounds = None;
         self.path = None;
         let m = self.contacts.len();
@@ -956,16 +943,15 @@ impl Native {
         let out = dot6(&outside, &outside).sqrt();
         if out > 0.0 {
             let u = self.unscaled(&outside.map(|v| v * MAX_AMPLIFICATION * size / (out * out)));
-            if let Some(u) = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]) {
-                self.certificate = Some(u);
-                return Err(DistributeError::Infeasible);
+            if let Some(certificate) = sfc_core::exact_certificate(&self.contacts, w_ext, &[u]) {
+                return Err(DistributeError::Infeasible { certificate });
             }
             if out > FEAS_TOL * size {
-                return Err(failed(&format!(
-                    "the wrench has a component {:e} (relative) outside the span of the grasp's \
-                     constraints, too small to certify and too large to neglect",
-                    out / size
-                )));
+                // No forces make that component, but no certificate of it holds: the verdict
+                // "cannot be balanced" is not proven.
+                return Err(DistributeError::Unproven {
+                    method: "socp".to_string(),
+                });
             }
         }
         // The iteration's objective, normalized: s = scale * (its s).
@@ -1023,8 +1009,8 @@ impl Native {
                 self.path = Some(Path::ActiveSet);
                 return Ok(self.optimum(lower, scale, counters));
             }
-            if self.prove(w_ext, None, &c, &goal) {
-                return Err(DistributeError::Infeasible);
+            if let Some(certificate) = self.prove(w_ext, None, &c, &goal) {
+                return Err(DistributeError::Infeasible { certificate });
             }
         }
         self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
