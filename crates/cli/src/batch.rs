@@ -17,6 +17,7 @@ use std::io::{BufRead, BufReader, Read, Write};
 pub(crate) enum Job {
     Solve { spec: SolveSpec, summary: bool },
     Closure { j: usize, k: usize },
+    Quality(crate::QualitySpec),
 }
 
 /// Lines per block per thread: large enough to keep every thread busy, small enough that a block's
@@ -40,6 +41,15 @@ struct LineError<'a> {
     line: usize,
 }
 
+/// A report as one output line, with `"line"`.
+fn lined(out: &mut Vec<u8>, mut report: serde_json::Value, number: usize) {
+    if let Some(obj) = report.as_object_mut() {
+        obj.insert("line".to_string(), serde_json::json!(number));
+    }
+    out.extend_from_slice(report.to_string().as_bytes());
+    out.push(b'\n');
+}
+
 /// One line's answer: its output line and the points it did not answer, or the failure that
 /// replaced it.
 fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Result<Unanswered, Failure>) {
@@ -56,12 +66,13 @@ fn answer(job: &Job, number: usize, text: &str) -> (Vec<u8>, Result<Unanswered, 
                 solve::solve_scenario(&s, spec, output, Some(number), &mut out)
             }
             Job::Closure { j, k } => {
-                let mut report = crate::closure_report(&s.contacts, *j, *k)?;
-                if let Some(obj) = report.as_object_mut() {
-                    obj.insert("line".to_string(), serde_json::json!(number));
-                }
-                out.extend_from_slice(report.to_string().as_bytes());
-                out.push(b'\n');
+                let report = crate::closure_report(&s.contacts, *j, *k)?;
+                lined(&mut out, report, number);
+                Ok(Unanswered::default())
+            }
+            Job::Quality(spec) => {
+                let report = crate::quality_report(&s.contacts, spec)?;
+                lined(&mut out, report, number);
                 Ok(Unanswered::default())
             }
         });
@@ -175,6 +186,7 @@ pub(crate) fn batch(
         Job::Closure { j, k } => {
             linearization(*j, *k)?;
         }
+        Job::Quality(spec) => spec.validate()?,
     }
     let pool = {
         let b = rayon::ThreadPoolBuilder::new();

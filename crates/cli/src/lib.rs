@@ -26,6 +26,7 @@ mod batch;
 mod closure;
 pub mod input;
 mod inspect;
+pub mod quality;
 mod recommend;
 mod scenario;
 pub mod solve;
@@ -33,6 +34,7 @@ mod study;
 
 pub use closure::closure_report;
 pub use input::Failure;
+pub use quality::{QualitySpec, quality_report};
 pub use recommend::recommend_report;
 pub use scenario::{FLASK_MODELS, MAX_FLASK_POINTS, flask_json};
 pub use solve::{Method, Output, Point, SendSolver, SolveSpec, Solver, Unanswered, Verdict};
@@ -77,6 +79,15 @@ enum Command {
         file: String,
         #[command(flatten)]
         lin: LinArgs,
+    },
+    /// Ferrari and Canny's Q1 (the largest ball of wrenches, moments over L, that total normal
+    /// force 1 resists) and the friction margins: exact for the linearized cones, or with --exact
+    /// bracketed for the exact ones.
+    Quality {
+        /// Scenario file (JSON), or `-` for standard input.
+        file: String,
+        #[command(flatten)]
+        flags: QualityFlags,
     },
     /// The least-s contact forces for every wrench of the file.
     Solve {
@@ -201,6 +212,34 @@ impl SolveFlags {
     }
 }
 
+/// `sfc quality`'s flags, shared with `sfc batch quality`.
+#[derive(clap::Args)]
+struct QualityFlags {
+    #[command(flatten)]
+    lin: LinArgs,
+    /// The exact cones instead of the linearization's: Q1 and the margins bracketed.
+    #[arg(long)]
+    exact: bool,
+    /// With --exact: the bracket's relative width, q1_upper / q1_lower - 1.
+    #[arg(long, default_value_t = quality::TOLERANCE, allow_negative_numbers = true)]
+    tolerance: f64,
+    /// L (mm) of the wrench norm |(f, m / L)| (default: the grasp's characteristic length).
+    #[arg(long, allow_negative_numbers = true)]
+    length: Option<f64>,
+}
+
+impl QualityFlags {
+    fn spec(&self) -> QualitySpec {
+        QualitySpec {
+            j: self.lin.j,
+            k: self.lin.k,
+            exact: self.exact,
+            tolerance: self.tolerance,
+            length: self.length,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum BatchCommand {
     /// `sfc solve` on every line: one output line per input line, in order, each the document of
@@ -210,6 +249,16 @@ enum BatchCommand {
         file: String,
         #[command(flatten)]
         flags: SolveFlags,
+        /// Threads (default: all cores); grasps run in parallel, output stays in order.
+        #[arg(long, allow_negative_numbers = true)]
+        threads: Option<i64>,
+    },
+    /// `sfc quality` on every line, plus "line".
+    Quality {
+        /// JSON Lines file (one scenario object per line), or `-` for standard input.
+        file: String,
+        #[command(flatten)]
+        flags: QualityFlags,
         /// Threads (default: all cores); grasps run in parallel, output stays in order.
         #[arg(long, allow_negative_numbers = true)]
         threads: Option<i64>,
@@ -323,6 +372,12 @@ fn dispatch(
             let s = input::load(&file, stdin)?;
             closure_report(&s.contacts, lin.j, lin.k)?.to_string()
         }
+        Command::Quality { file, flags } => {
+            let spec = flags.spec();
+            spec.validate()?;
+            let s = input::load(&file, stdin)?;
+            quality_report(&s.contacts, &spec)?.to_string()
+        }
         Command::Solve {
             file,
             flags,
@@ -360,6 +415,14 @@ fn dispatch(
                 spec,
                 summary: flags.summary,
             };
+            return batch::batch(&file, stdin, batch::threads(threads)?, &job, out, progress);
+        }
+        Command::Batch(BatchCommand::Quality {
+            file,
+            flags,
+            threads,
+        }) => {
+            let job = batch::Job::Quality(flags.spec());
             return batch::batch(&file, stdin, batch::threads(threads)?, &job, out, progress);
         }
         Command::Batch(BatchCommand::Closure { file, lin, threads }) => {
@@ -460,7 +523,7 @@ fn clap_error(e: &clap::Error) -> Outcome {
         return Outcome {
             code: 2,
             stdout: String::new(),
-            stderr: "error: a subcommand is required: inspect, closure, solve, recommend, batch, study or scenario (see `sfc --help`)\n".to_string(),
+            stderr: "error: a subcommand is required: inspect, closure, quality, solve, recommend, batch, study or scenario (see `sfc --help`)\n".to_string(),
         };
     }
     // The message is the first paragraph (a missing argument's name is on the lines after the

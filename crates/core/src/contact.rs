@@ -171,6 +171,74 @@ impl Model {
         }
     }
 
+    /// The edge `s = [1, t]` of the exact cone at which [`Model::polar_load`] is attained for
+    /// `g`: `t` the point of the exact section (eq. 7, 8) where the support function `h` is
+    /// reached, so `s^T g = g_n + h(g)` and `s` lies on the cone's boundary. An edge at `t` is an
+    /// inscribed edge (eq. 10) wherever on the section it lies: adding it to a linearization
+    /// keeps the polytope inside the exact cone, and cuts its polar set at `g`.
+    /// - soft-linear: the ring point `mu (g_o, g_t) / |(g_o, g_t)|` or the pole
+    ///   `(0, 0, mu_s sign g_s)`, whichever gives the larger `h`;
+    /// - soft-elliptic: `(mu^2 g_o, mu^2 g_t, mu_s'^2 g_s) / h`;
+    /// - point: the ring point; frictionless: `[1, 0, 0, 0]`.
+    ///
+    /// Where the tangential part is zero any point of the ring attains `h`; the one along `o` is
+    /// given.
+    pub fn support_edge(&self, g: &[f64; 4]) -> ContactForce {
+        let [_, g_o, g_t, g_s] = *g;
+        let tangential = g_o.hypot(g_t);
+        let ring = |mu: f64| {
+            if tangential > 0.0 {
+                [1.0, mu * g_o / tangential, mu * g_t / tangential, 0.0]
+            } else {
+                [1.0, mu, 0.0, 0.0]
+            }
+        };
+        match *self {
+            Model::Frictionless => [1.0, 0.0, 0.0, 0.0],
+            Model::Point { mu } => ring(mu),
+            Model::SoftLinear { mu, mu_s } => {
+                if mu * tangential >= mu_s * g_s.abs() {
+                    ring(mu)
+                } else {
+                    [1.0, 0.0, 0.0, mu_s.copysign(g_s)]
+                }
+            }
+            Model::SoftElliptic { mu, mu_s } => {
+                let h = (mu * tangential).hypot(mu_s * g_s);
+                if h > 0.0 {
+                    [
+                        1.0,
+                        mu * mu * g_o / h,
+                        mu * mu * g_t / h,
+                        mu_s * mu_s * g_s / h,
+                    ]
+                } else {
+                    [1.0, mu, 0.0, 0.0]
+                }
+            }
+        }
+    }
+
+    /// The model with `mu` times `friction` and `mu_s` times `spin` (a frictionless contact is
+    /// unchanged; a hard finger takes `friction` only). Refused like any model whose coefficient
+    /// is not a positive finite number.
+    pub fn scaled(&self, friction: f64, spin: f64) -> Result<Self, CoreError> {
+        let m = match *self {
+            Model::Frictionless => Model::Frictionless,
+            Model::Point { mu } => Model::Point { mu: mu * friction },
+            Model::SoftLinear { mu, mu_s } => Model::SoftLinear {
+                mu: mu * friction,
+                mu_s: mu_s * spin,
+            },
+            Model::SoftElliptic { mu, mu_s } => Model::SoftElliptic {
+                mu: mu * friction,
+                mu_s: mu_s * spin,
+            },
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
     /// The size of `f` in units of normal force: `|f_n|` plus the friction components divided by
     /// their coefficients. Scale for the tolerance of [`Model::contains`].
     pub fn force_scale(&self, f: &ContactForce) -> f64 {
@@ -266,6 +334,15 @@ impl Contact {
         })
     }
 
+    /// The same contact (position and frame) with another model, validated.
+    pub fn with_model(&self, model: Model) -> Result<Self, CoreError> {
+        model.validate()?;
+        Ok(Contact {
+            model,
+            ..self.clone()
+        })
+    }
+
     /// The contact point `r_i` in the object frame (mm).
     pub fn position(&self) -> &Vec3 {
         &self.position
@@ -354,6 +431,27 @@ pub fn characteristic_length(contacts: &[Contact]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_support_edge_attains_the_load_and_lies_on_the_cone() {
+        let g = [0.3, -1.2, 0.7, 2.5];
+        for m in [
+            Model::Frictionless,
+            Model::Point { mu: 0.4 },
+            Model::SoftLinear { mu: 0.4, mu_s: 0.9 },
+            Model::SoftLinear { mu: 0.4, mu_s: 0.1 },
+            Model::SoftElliptic { mu: 0.4, mu_s: 0.9 },
+        ] {
+            let s = m.support_edge(&g);
+            let attained: f64 = s.iter().zip(&g).map(|(a, b)| a * b).sum();
+            assert!((attained - m.polar_load(&g)).abs() < 1e-14, "{m:?}");
+            assert!(
+                m.cone_margin(&s).abs() < 1e-14,
+                "{m:?}: {}",
+                m.cone_margin(&s)
+            );
+        }
+    }
 
     #[test]
     fn frame_is_orthonormal_and_right_handed() {

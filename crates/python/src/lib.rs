@@ -236,6 +236,22 @@ impl PyGrasp {
             .map_err(raise)
     }
 
+    /// `sfc quality`'s report as JSON text.
+    fn quality_json(
+        &self,
+        py: Python<'_>,
+        j: i64,
+        k: i64,
+        exact: bool,
+        tolerance: f64,
+        length: Option<f64>,
+    ) -> PyResult<String> {
+        let spec = quality_spec(j, k, exact, tolerance, length).map_err(raise)?;
+        py.detach(|| sfc_cli::quality_report(&self.contacts, &spec))
+            .map(|v| v.to_string())
+            .map_err(raise)
+    }
+
     /// `sfc recommend`'s report as JSON text.
     #[allow(clippy::too_many_arguments)]
     fn recommend_json(
@@ -423,6 +439,77 @@ fn solve_many(
         .collect()
 }
 
+/// The quality's arguments as `sfc quality`'s flags, checked.
+fn quality_spec(
+    j: i64,
+    k: i64,
+    exact: bool,
+    tolerance: f64,
+    length: Option<f64>,
+) -> Result<sfc_cli::QualitySpec, Failure> {
+    let spec = sfc_cli::QualitySpec {
+        j: count("--j", j)?,
+        k: count("--k", k)?,
+        exact,
+        tolerance,
+        length,
+    };
+    spec.validate()?;
+    Ok(spec)
+}
+
+/// `sfc quality` for many grasps at once, in parallel (rayon), the GIL released: one report (JSON
+/// text) per grasp, in order.
+#[pyfunction]
+#[pyo3(signature = (grasps, j, k, exact, tolerance, length, threads))]
+#[allow(clippy::too_many_arguments)]
+fn quality_many(
+    py: Python<'_>,
+    grasps: Vec<Py<PyGrasp>>,
+    j: i64,
+    k: i64,
+    exact: bool,
+    tolerance: f64,
+    length: Option<f64>,
+    threads: Option<i64>,
+) -> PyResult<Vec<String>> {
+    let spec = quality_spec(j, k, exact, tolerance, length).map_err(raise)?;
+    let threads = match threads {
+        None => None,
+        Some(t) if t >= 1 => Some(t as usize),
+        Some(t) => {
+            return Err(PyValueError::new_err(format!(
+                "--threads: must be at least 1, got {t}"
+            )));
+        }
+    };
+    let reports: Result<Vec<String>, Failure> = py.detach(|| {
+        let all = || {
+            grasps
+                .par_iter()
+                .enumerate()
+                .map(|(i, g)| {
+                    sfc_cli::quality_report(&g.get().contacts, &spec)
+                        .map(|v| v.to_string())
+                        .map_err(|e| match e {
+                            Failure::Input(m) => Failure::Input(format!("grasps[{i}]: {m}")),
+                            Failure::Internal(m) => Failure::Internal(format!("grasps[{i}]: {m}")),
+                        })
+                })
+                .collect()
+        };
+        match threads {
+            None => all(),
+            Some(t) => rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?
+                .install(all),
+        }
+    });
+    reports.map_err(raise)
+}
+
 /// `sfc scenario flask`'s file as JSON text.
 #[pyfunction]
 fn flask_json(points: i64, model: &str, mu: f64, mu_s: f64) -> PyResult<String> {
@@ -467,6 +554,7 @@ fn _sfc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyGrasp>()?;
     m.add_class::<Solution>()?;
     m.add_function(wrap_pyfunction!(solve_many, m)?)?;
+    m.add_function(wrap_pyfunction!(quality_many, m)?)?;
     m.add_function(wrap_pyfunction!(flask_json, m)?)?;
     m.add_function(wrap_pyfunction!(load_json, m)?)?;
     m.add_function(wrap_pyfunction!(suite_json, m)?)?;

@@ -26,6 +26,7 @@ __all__ = [
     "Solution",
     "flask",
     "load",
+    "quality_many",
     "recommend",
     "solve_many",
     "suite",
@@ -148,6 +149,14 @@ class Grasp:
         with `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
         return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket))
 
+    def quality(self, j=10, k=2, exact=False, tolerance=1e-3, length=None):
+        """`sfc quality`'s report as a dict: Ferrari and Canny's Q1 of the grasp (the radius of the
+        largest ball of wrenches, moments over `length` mm, that total normal force 1 resists),
+        exact for the linearized cones (`q1`, `worst_wrench`, `vertex`, `mu_scale`,
+        `mu_s_scale`), or with `exact=True` bracketed for the exact cones to `tolerance`
+        (`q1_lower`, `q1_upper`, `upper_point`, `mu_scale_lower`, `mu_scale_upper`, ...)."""
+        return _json.loads(self._grasp.quality_json(*_quality_args(j, k, exact, tolerance, length)))
+
     def closure(self, j=10, k=2):
         """`sfc closure`'s report as a dict: `force_closure`, `primitive_wrenches`, `j`, `k`,
         `force_margin`, `moment_margin`, `directions`."""
@@ -178,6 +187,29 @@ def recommend(grasp, wrenches, tolerance=0.01, exact=False, j_max=128, k_max=12,
             _index("--max-edges", max_edges),
         )
     )
+
+
+def _quality_args(j, k, exact, tolerance, length):
+    """`quality`'s keyword arguments, checked, in the extension's order."""
+    return (
+        _index("--j", j),
+        _index("--k", k),
+        bool(exact),
+        _number("--tolerance", tolerance),
+        None if length is None else _number("--length", length),
+    )
+
+
+def quality_many(grasps, j=10, k=2, exact=False, tolerance=1e-3, length=None, threads=None):
+    """`Grasp.quality` for many grasps at once, in parallel on `threads` threads (default: all
+    cores), the GIL released. Returns one dict per grasp, in order."""
+    grasps = [_grasp_of(f"grasps[{i}]", g) for i, g in enumerate(grasps)]
+    texts = _sfc.quality_many(
+        [g._grasp for g in grasps],
+        *_quality_args(j, k, exact, tolerance, length),
+        None if threads is None else _index("--threads", threads),
+    )
+    return [_json.loads(t) for t in texts]
 
 
 def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, warm=True, bracket=False, threads=None):

@@ -1,0 +1,290 @@
+//! The distance from the origin to the boundary of a convex set `Q` known by its support
+//! function, by an expanding polytope (as in the expanding polytope algorithm of collision
+//! detection, here in six dimensions).
+//!
+//! `T`, the hull of points of `Q` (support points), grows from the inside towards the part of
+//! `Q`'s boundary nearest the origin. Its facet nearest the origin, at distance `d`, bounds the
+//! answer from below (`T` lies inside `Q` and holds the origin, so every ray from the origin
+//! leaves `T` before `Q`, and no nearer than `d`). The support value `h(n) = max_{w in Q} n^T w`
+//! in that facet's unit normal bounds it from above (the hyperplane `n^T w = h(n)` supports `Q`
+//! at distance `h(n)`). Where `h(n)` exceeds `d`, the support point is beyond the facet and
+//! joins `T`; where it does not, the facet lies on `Q`'s boundary and the two bounds meet. For a
+//! polytope (a linearized grasp's wrench space) this ends exactly, after at most as many points as
+//! the polytope has; for a curved set (the exact cones') it ends when the bounds are as close as
+//! asked.
+//!
+//! Only the facets near the origin are ever refined: far from the nearest facet, `T` keeps its
+//! first coarse facets.
+
+use crate::hull::{Hull, HullError, V6, dot, norm};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// What the expansion needs of `Q`: its support function.
+pub trait Support {
+    /// `(h(z), w)`: `h(z) = max_{w in Q} z^T w` and a point `w` of `Q` attaining it. `Q` holds
+    /// the origin (the wrench space of total normal force at most 1 includes no force at all),
+    /// so `h >= 0`.
+    fn support(&mut self, z: &V6) -> (f64, V6);
+}
+
+/// How far the origin is from `Q`'s boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Depth {
+    /// The origin is interior: the distance lies in `[lower, upper]`.
+    Interior {
+        /// The nearest facet's distance.
+        lower: f64,
+        /// The least support value seen in a facet's normal.
+        upper: f64,
+        /// The unit normal whose support value is `upper`.
+        normal: V6,
+        /// Points of `T` (hull vertices) and facets made.
+        points: usize,
+        /// Facets made.
+        facets: usize,
+        /// Support queries.
+        queries: usize,
+    },
+    /// The origin is on the boundary (or `Q` is flat): no wrench of `Q` has a positive component
+    /// along `direction` (unit).
+    Boundary {
+        /// The direction.
+        direction: V6,
+        /// Support queries.
+        queries: usize,
+    },
+}
+
+/// Why the expansion stopped without an answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EpaError {
+    /// The hull could not grow.
+    #[error("the expanding polytope: {0}")]
+    Hull(#[from] HullError),
+    /// More points than allowed, the bounds still apart.
+    #[error(
+        "the expanding polytope reached {points} points with its bounds {lower:e} and {upper:e} still apart"
+    )]
+    Limit {
+        /// Points in `T`.
+        points: usize,
+        /// The lower bound reached.
+        lower: f64,
+        /// The upper bound reached.
+        upper: f64,
+    },
+}
+
+/// A facet in the queue, nearest first.
+struct Near(f64, u32);
+impl PartialEq for Near {
+    fn eq(&self, o: &Self) -> bool {
+        self.0.total_cmp(&o.0).is_eq()
+    }
+}
+impl Eq for Near {}
+impl PartialOrd for Near {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Near {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0)
+    }
+}
+
+/// A facet's distance counts as zero (the origin on its plane) below this, relative to the
+/// largest support value seen.
+const ON_PLANE: f64 = 1e-12;
+
+fn axis(i: usize, s: f64) -> V6 {
+    std::array::from_fn(|r| if r == i { s } else { 0.0 })
+}
+
+/// The first polytope: points of `Q` whose hull holds the origin strictly inside, or the
+/// direction that shows the origin on `Q`'s boundary.
+enum Start {
+    Inside(Hull),
+    Boundary(V6),
+}
+
+/// Support queries counted.
+struct Asker<'a> {
+    q: &'a mut dyn Support,
+    queries: usize,
+}
+
+impl Asker<'_> {
+    fn ask(&mut self, z: &V6) -> (f64, V6) {
+        self.queries += 1;
+        self.q.support(z)
+    }
+}
+
+/// Grows the first polytope: the support points along the twelve axis directions and the
+/// origin, seven affinely independent ones as a simplex, then facets through or beyond the
+/// origin pushed out by the support point along their normal.
+fn start(q: &mut Asker<'_>, max_points: usize) -> Result<Start, EpaError> {
+    let mut pool: Vec<V6> = vec![[0.0; 6]];
+    let mut scale = 0.0_f64;
+    for i in 0..6 {
+        for s in [1.0, -1.0] {
+            let (h, w) = q.ask(&axis(i, s));
+            scale = scale.max(h);
+            pool.push(w);
+        }
+    }
+    // Seven affinely independent points: greedily the farthest from the span of those chosen
+    // (the origin is the first), asking for more along its normal where the pool is flat.
+    let mut chosen: Vec<V6> = vec![[0.0; 6]];
+    let mut basis: Vec<V6> = Vec::new();
+    let residual = |basis: &[V6], p: &V6| {
+        let mut r = *p;
+        for _ in 0..2 {
+            for b in basis {
+                let c = dot(b, &r);
+                for i in 0..6 {
+                    r[i] -= c * b[i];
+                }
+            }
+        }
+        r
+    };
+    while chosen.len() < 7 {
+        let best = pool
+            .iter()
+            .map(|p| (residual(&basis, p), *p))
+            .max_by(|a, b| norm(&a.0).total_cmp(&norm(&b.0)));
+        match best {
+            Some((r, p)) if norm(&r) > 1e-9 * scale.max(f64::MIN_POSITIVE) => {
+                let n = norm(&r);
+                basis.push(r.map(|v| v / n));
+                chosen.push(p);
+            }
+            _ => {
+                // The pool is flat: along a unit direction orthogonal to its span, Q reaches
+                // beyond on both sides, or the origin is on its boundary.
+                let Some(o) = (0..6)
+                    .map(|i| residual(&basis, &axis(i, 1.0)))
+                    .find(|r| norm(r) > 1e-6)
+                    .map(|r| r.map(|v| v / norm(&r)))
+                else {
+                    return Err(EpaError::Hull(HullError::Degenerate));
+                };
+                for s in [1.0, -1.0] {
+                    let z = o.map(|v| s * v);
+                    let (h, w) = q.ask(&z);
+                    if h <= 1e-9 * scale.max(f64::MIN_POSITIVE) {
+                        return Ok(Start::Boundary(z));
+                    }
+                    pool.push(w);
+                }
+            }
+        }
+    }
+    let mut hull = Hull::simplex(std::array::from_fn(|k| chosen[k]))?;
+    for p in &pool {
+        hull.offer(*p)?;
+    }
+    // Until the origin is strictly inside: a facet whose plane passes through it (or beyond) is
+    // pushed out by the support point along its normal, or shows that Q is no wider there.
+    loop {
+        let touching = hull
+            .alive()
+            .find(|&f| hull.facets[f as usize].d <= ON_PLANE * scale);
+        let Some(f) = touching else {
+            return Ok(Start::Inside(hull));
+        };
+        let n = hull.facets[f as usize].n;
+        let (h, w) = q.ask(&n);
+        scale = scale.max(h);
+        if h <= hull.facets[f as usize].d + ON_PLANE * scale || !hull.sees(f, &w) {
+            return Ok(Start::Boundary(n));
+        }
+        hull.insert(w, f)?;
+        if hull.points.len() > max_points {
+            return Err(EpaError::Limit {
+                points: hull.points.len(),
+                lower: 0.0,
+                upper: h,
+            });
+        }
+    }
+}
+
+/// Whether the origin is interior to `Q` (force closure, for a grasp's wrench space): the first
+/// polytope holds it strictly inside, or a facet through it shows `Q` no wider there.
+pub fn contains_origin(q: &mut dyn Support, max_points: usize) -> Result<bool, EpaError> {
+    let mut asker = Asker { q, queries: 0 };
+    Ok(matches!(start(&mut asker, max_points)?, Start::Inside(_)))
+}
+
+/// The distance from the origin to the boundary of `Q`, to `tolerance` (relative: `upper <=
+/// lower (1 + tolerance)`), with at most `max_points` points in the expanding polytope.
+pub fn depth(q: &mut dyn Support, tolerance: f64, max_points: usize) -> Result<Depth, EpaError> {
+    let mut asker = Asker { q, queries: 0 };
+    let mut hull = match start(&mut asker, max_points)? {
+        Start::Inside(hull) => hull,
+        Start::Boundary(direction) => {
+            return Ok(Depth::Boundary {
+                direction,
+                queries: asker.queries,
+            });
+        }
+    };
+    // The expansion: the nearest facet, refined until its plane supports Q.
+    let mut queue: BinaryHeap<Near> = hull
+        .alive()
+        .map(|f| Near(hull.facets[f as usize].d, f))
+        .collect();
+    let mut upper = (f64::INFINITY, [0.0; 6]);
+    let mut stuck: Option<f64> = None;
+    while let Some(Near(d, f)) = queue.pop() {
+        if !hull.facets[f as usize].alive {
+            continue;
+        }
+        let n = hull.facets[f as usize].n;
+        let (h, w) = asker.ask(&n);
+        if h < upper.0 {
+            upper = (h, n);
+        }
+        if upper.0 <= d * (1.0 + tolerance) || !hull.sees(f, &w) {
+            // The nearest facet's plane supports Q (to the tolerance, or to round-off: the
+            // support point does not see it).
+            return Ok(Depth::Interior {
+                lower: d,
+                upper: upper.0.max(d),
+                normal: if upper.0 >= d { upper.1 } else { n },
+                points: hull.points.len(),
+                facets: hull.facets.len(),
+                queries: asker.queries,
+            });
+        }
+        if hull.points.len() >= max_points {
+            return Err(EpaError::Limit {
+                points: hull.points.len(),
+                lower: d,
+                upper: upper.0,
+            });
+        }
+        match hull.insert(w, f) {
+            Ok(new) => {
+                for nf in new {
+                    queue.push(Near(hull.facets[nf as usize].d, nf));
+                }
+            }
+            // The support point cannot join the hull (round-off decides which facets it sees
+            // inconsistently): the facet stays as it is, its distance a bound the answer cannot
+            // pass.
+            Err(e) => {
+                stuck = Some(stuck.map_or(d, |s: f64| s.min(d)));
+                if stuck.is_some_and(|s| upper.0 > s * (1.0 + tolerance)) {
+                    return Err(EpaError::Hull(e));
+                }
+            }
+        }
+    }
+    Err(EpaError::Hull(HullError::Topology))
+}
