@@ -2,6 +2,7 @@
 
 use crate::input::{Failure, grasp, linearization, load};
 use serde_json::{Value, json};
+use sfc_core::Contact;
 use std::io::Read;
 
 pub(crate) fn inspect(
@@ -11,7 +12,12 @@ pub(crate) fn inspect(
     k: usize,
 ) -> Result<Value, Failure> {
     let s = load(file, stdin)?;
-    let g = grasp(&s.contacts, linearization(j, k)?)?;
+    inspect_report(&s.name, &s.contacts, j, k)
+}
+
+/// The report of `sfc inspect` for the grasp `name` of `contacts`, linearized by `(j, k)`.
+pub fn inspect_report(name: &str, contacts: &[Contact], j: usize, k: usize) -> Result<Value, Failure> {
+    let g = grasp(contacts, linearization(j, k)?)?;
     let contacts: Vec<Value> = g
         .contacts()
         .iter()
@@ -36,7 +42,7 @@ pub(crate) fn inspect(
         })
         .collect();
     Ok(json!({
-        "name": s.name,
+        "name": name,
         "j": g.linearization().j(),
         "k": g.linearization().k(),
         "contacts": contacts,

@@ -33,6 +33,7 @@ pub mod solve;
 mod study;
 
 pub use closure::closure_report;
+pub use inspect::inspect_report;
 pub use input::Failure;
 pub use quality::{QualitySpec, quality_report};
 pub use recommend::recommend_report;

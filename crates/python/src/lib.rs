@@ -236,6 +236,17 @@ impl PyGrasp {
             .map_err(raise)
     }
 
+    /// `sfc inspect`'s report as JSON text.
+    fn inspect_json(&self, j: i64, k: i64) -> PyResult<String> {
+        let (j, k) = (
+            count("--j", j).map_err(raise)?,
+            count("--k", k).map_err(raise)?,
+        );
+        sfc_cli::inspect_report("", &self.contacts, j, k)
+            .map(|v| v.to_string())
+            .map_err(raise)
+    }
+
     /// `sfc quality`'s report as JSON text.
     fn quality_json(
         &self,

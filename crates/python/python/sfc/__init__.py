@@ -149,6 +149,11 @@ class Grasp:
         with `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
         return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket))
 
+    def inspect(self, j=10, k=2):
+        """`sfc inspect`'s report as a dict: per contact its model, frame, edges and grasp matrix,
+        and `W`, the primitive wrenches (eq. 14), one row each."""
+        return _json.loads(self._grasp.inspect_json(_index("--j", j), _index("--k", k)))
+
     def quality(self, j=10, k=2, exact=False, tolerance=1e-3, length=None):
         """`sfc quality`'s report as a dict: Ferrari and Canny's Q1 of the grasp (the radius of the
         largest ball of wrenches, moments over `length` mm, that total normal force 1 resists),
