@@ -16,9 +16,23 @@
 //! Only the facets near the origin are ever refined: far from the nearest facet, `T` keeps its
 //! first coarse facets.
 
-use crate::hull::{Hull, HullError, V6, dot, norm};
+use crate::hull::{Arena, Hull, HullError, V6, dot, norm};
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+
+thread_local! {
+    /// The last hull's memory on this thread, for the next.
+    static ARENA: RefCell<Arena> = RefCell::new(Arena::default());
+}
+
+/// Runs `f` on a hull's memory kept between calls on this thread; `f` hands it back.
+fn in_arena<R>(f: impl FnOnce(Arena) -> (Arena, R)) -> R {
+    let arena = ARENA.with(|a| a.take());
+    let (arena, r) = f(arena);
+    ARENA.with(|a| *a.borrow_mut() = arena);
+    r
+}
 
 /// What the expansion needs of `Q`: its support function.
 pub trait Support {
@@ -104,10 +118,11 @@ fn axis(i: usize, s: f64) -> V6 {
 }
 
 /// The first polytope: points of `Q` whose hull holds the origin strictly inside, or the
-/// direction that shows the origin on `Q`'s boundary.
+/// direction that shows the origin on `Q`'s boundary (with the hull, if one was made, for its
+/// memory).
 enum Start {
     Inside(Hull),
-    Boundary(V6),
+    Boundary(V6, Option<Hull>),
 }
 
 /// Support queries counted.
@@ -123,10 +138,15 @@ impl Asker<'_> {
     }
 }
 
-/// Grows the first polytope: the support points along the twelve axis directions and the
-/// origin, seven affinely independent ones as a simplex, then facets through or beyond the
-/// origin pushed out by the support point along their normal.
-fn start(q: &mut Asker<'_>, max_points: usize) -> Result<Start, EpaError> {
+/// Grows the first polytope in the memory of `arena` (taken when the hull is made): the support
+/// points along the twelve axis directions and the origin, seven affinely independent ones as a
+/// simplex, then facets through or beyond the origin pushed out by the support point along their
+/// normal.
+fn start(
+    q: &mut Asker<'_>,
+    max_points: usize,
+    arena: &mut Option<Arena>,
+) -> Result<Start, EpaError> {
     let mut pool: Vec<V6> = vec![[0.0; 6]];
     let mut scale = 0.0_f64;
     for i in 0..6 {
@@ -177,14 +197,20 @@ fn start(q: &mut Asker<'_>, max_points: usize) -> Result<Start, EpaError> {
                     let z = o.map(|v| s * v);
                     let (h, w) = q.ask(&z);
                     if h <= 1e-9 * scale.max(f64::MIN_POSITIVE) {
-                        return Ok(Start::Boundary(z));
+                        return Ok(Start::Boundary(z, None));
                     }
                     pool.push(w);
                 }
             }
         }
     }
-    let mut hull = Hull::simplex(std::array::from_fn(|k| chosen[k]))?;
+    let mut hull = match Hull::simplex_in(arena.take().unwrap_or_default(), std::array::from_fn(|k| chosen[k])) {
+        Ok(h) => h,
+        Err((back, e)) => {
+            *arena = Some(back);
+            return Err(e.into());
+        }
+    };
     for p in &pool {
         hull.offer(*p)?;
     }
@@ -201,7 +227,7 @@ fn start(q: &mut Asker<'_>, max_points: usize) -> Result<Start, EpaError> {
         let (h, w) = q.ask(&n);
         scale = scale.max(h);
         if h <= hull.facets[f as usize].d + ON_PLANE * scale || !hull.sees(f, &w) {
-            return Ok(Start::Boundary(n));
+            return Ok(Start::Boundary(n, Some(hull)));
         }
         hull.insert(w, f)?;
         if hull.points.len() > max_points {
@@ -217,24 +243,59 @@ fn start(q: &mut Asker<'_>, max_points: usize) -> Result<Start, EpaError> {
 /// Whether the origin is interior to `Q` (force closure, for a grasp's wrench space): the first
 /// polytope holds it strictly inside, or a facet through it shows `Q` no wider there.
 pub fn contains_origin(q: &mut dyn Support, max_points: usize) -> Result<bool, EpaError> {
-    let mut asker = Asker { q, queries: 0 };
-    Ok(matches!(start(&mut asker, max_points)?, Start::Inside(_)))
+    in_arena(|arena| {
+        let mut slot = Some(arena);
+        let mut asker = Asker { q, queries: 0 };
+        let result = start(&mut asker, max_points, &mut slot).map(|s| match s {
+            Start::Inside(h) => {
+                slot = Some(h.into_arena());
+                true
+            }
+            Start::Boundary(_, h) => {
+                if let Some(h) = h {
+                    slot = Some(h.into_arena());
+                }
+                false
+            }
+        });
+        (slot.unwrap_or_default(), result)
+    })
 }
 
 /// The distance from the origin to the boundary of `Q`, to `tolerance` (relative: `upper <=
 /// lower (1 + tolerance)`), with at most `max_points` points in the expanding polytope.
 pub fn depth(q: &mut dyn Support, tolerance: f64, max_points: usize) -> Result<Depth, EpaError> {
-    let mut asker = Asker { q, queries: 0 };
-    let mut hull = match start(&mut asker, max_points)? {
-        Start::Inside(hull) => hull,
-        Start::Boundary(direction) => {
-            return Ok(Depth::Boundary {
-                direction,
-                queries: asker.queries,
-            });
-        }
-    };
-    // The expansion: the nearest facet, refined until its plane supports Q.
+    in_arena(|arena| {
+        let mut slot = Some(arena);
+        let mut asker = Asker { q, queries: 0 };
+        let result = match start(&mut asker, max_points, &mut slot) {
+            Err(e) => Err(e),
+            Ok(Start::Boundary(direction, hull)) => {
+                if let Some(h) = hull {
+                    slot = Some(h.into_arena());
+                }
+                Ok(Depth::Boundary {
+                    direction,
+                    queries: asker.queries,
+                })
+            }
+            Ok(Start::Inside(mut hull)) => {
+                let r = expand(&mut hull, &mut asker, tolerance, max_points);
+                slot = Some(hull.into_arena());
+                r
+            }
+        };
+        (slot.unwrap_or_default(), result)
+    })
+}
+
+/// The expansion: the nearest facet, refined until its plane supports `Q`.
+fn expand(
+    hull: &mut Hull,
+    asker: &mut Asker<'_>,
+    tolerance: f64,
+    max_points: usize,
+) -> Result<Depth, EpaError> {
     let mut queue: BinaryHeap<Near> = hull
         .alive()
         .map(|f| Near(hull.facets[f as usize].d, f))

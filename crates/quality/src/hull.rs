@@ -76,8 +76,9 @@ pub struct Hull {
     scale: f64,
     /// Facets alive.
     alive_count: usize,
-    /// Per facet, the last insertion that classified it, and whether it was seen.
-    seen: Vec<(u32, bool)>,
+    /// Per facet, the last insertion that classified it, whether it was seen, and how far the
+    /// point was beyond its plane (`n^T p - d`).
+    seen: Vec<(u32, bool, f64)>,
     epoch: u32,
     /// Buffers of [`Hull::insert`], kept between insertions.
     visible: Vec<u32>,
@@ -141,19 +142,54 @@ fn plane(p: &[V6; 6], interior: &V6) -> Option<(V6, f64)> {
     Some((n, d))
 }
 
+/// The memory of a hull, kept between hulls (a hull of a few thousand facets touches a few
+/// hundred kilobytes, and fresh pages cost more to touch than the work done in them).
+#[derive(Debug, Default)]
+pub struct Arena {
+    points: Vec<V6>,
+    facets: Vec<Facet>,
+    seen: Vec<(u32, bool, f64)>,
+    visible: Vec<u32>,
+    horizon: Vec<(u32, usize)>,
+    repointed: Vec<(u32, usize, u32)>,
+}
+
 impl Hull {
     /// The simplex of seven affinely independent points.
+    #[cfg(test)]
     pub fn simplex(points: [V6; 7]) -> Result<Hull, HullError> {
+        Hull::simplex_in(Arena::default(), points).map_err(|(_, e)| e)
+    }
+
+    /// The hull's memory, for the next one.
+    pub fn into_arena(self) -> Arena {
+        Arena {
+            points: self.points,
+            facets: self.facets,
+            seen: self.seen,
+            visible: self.visible,
+            horizon: self.horizon,
+            repointed: self.repointed,
+        }
+    }
+
+    /// [`Hull::simplex`] in the memory of an earlier hull (handed back on an error).
+    pub fn simplex_in(mut arena: Arena, points: [V6; 7]) -> Result<Hull, (Arena, HullError)> {
+        arena.points.clear();
+        arena.facets.clear();
+        arena.seen.clear();
         let interior: V6 = std::array::from_fn(|i| points.iter().map(|p| p[i]).sum::<f64>() / 7.0);
-        let mut facets = Vec::with_capacity(7);
+        let mut facets = std::mem::take(&mut arena.facets);
         for omit in 0..7u32 {
             let v: Vec<u32> = (0..7u32).filter(|&i| i != omit).collect();
             let v: [u32; 6] = std::array::from_fn(|k| v[k]);
             // Across the ridge opposite v[k] (the ridge omitting `omit` and v[k]) lies the facet
             // that omits v[k].
             let nbr: [u32; 6] = v;
-            let (n, d) =
-                plane(&v.map(|i| points[i as usize]), &interior).ok_or(HullError::Degenerate)?;
+            let Some((n, d)) = plane(&v.map(|i| points[i as usize]), &interior) else {
+                arena.facets = facets;
+                return Err((arena, HullError::Degenerate));
+            };
             facets.push(Facet {
                 v,
                 nbr,
@@ -163,17 +199,19 @@ impl Hull {
                 made: [u32::MAX; 6],
             });
         }
+        arena.points.extend_from_slice(&points);
+        arena.seen.resize(facets.len(), (0, false, 0.0));
         Ok(Hull {
             alive_count: 7,
             scale: points.iter().map(norm).fold(0.0, f64::max),
-            points: points.to_vec(),
-            seen: vec![(0, false); facets.len()],
+            points: arena.points,
+            seen: arena.seen,
             facets,
             interior,
             epoch: 0,
-            visible: Vec::new(),
-            horizon: Vec::new(),
-            repointed: Vec::new(),
+            visible: arena.visible,
+            horizon: arena.horizon,
+            repointed: arena.repointed,
         })
     }
 
@@ -182,6 +220,12 @@ impl Hull {
     pub fn sees(&self, f: u32, p: &V6) -> bool {
         let f = &self.facets[f as usize];
         dot(&f.n, p) - f.d > SEE_TOL * (norm(p) + self.scale)
+    }
+
+    /// Whether facet `f` was seen by the insertion of this `epoch`.
+    fn is_seen(&self, f: u32, epoch: u32) -> bool {
+        let s = self.seen[f as usize];
+        s.0 == epoch && s.1
     }
 
     /// The alive facets.
@@ -227,7 +271,8 @@ impl Hull {
         visible.clear();
         horizon.clear();
         visible.push(start);
-        self.seen[start as usize] = (epoch, true);
+        let fs = &self.facets[start as usize];
+        self.seen[start as usize] = (epoch, true, dot(&fs.n, &p) - fs.d);
         let threshold = SEE_TOL * (norm(&p) + self.scale);
         let mut i = 0;
         while i < visible.len() {
@@ -236,15 +281,16 @@ impl Hull {
             for k in 0..6 {
                 let g = self.facets[f as usize].nbr[k];
                 match self.seen[g as usize] {
-                    (e, true) if e == epoch => {}
-                    (e, false) if e == epoch => horizon.push((f, k)),
+                    (e, true, _) if e == epoch => {}
+                    (e, false, _) if e == epoch => horizon.push((f, k)),
                     _ => {
                         let fg = &self.facets[g as usize];
-                        if dot(&fg.n, &p) - fg.d > threshold {
-                            self.seen[g as usize] = (epoch, true);
+                        let excess = dot(&fg.n, &p) - fg.d;
+                        if excess > threshold {
+                            self.seen[g as usize] = (epoch, true, excess);
                             visible.push(g);
                         } else {
-                            self.seen[g as usize] = (epoch, false);
+                            self.seen[g as usize] = (epoch, false, excess);
                             horizon.push((f, k));
                         }
                     }
@@ -263,23 +309,24 @@ impl Hull {
                     && self.facets[g as usize]
                         .nbr
                         .iter()
-                        .all(|&x| self.seen[x as usize] == (epoch, true))
+                        .all(|&x| self.is_seen(x, epoch))
             })
             .collect();
         if !holes.is_empty() {
             for &g in &holes {
-                if self.seen[g as usize] != (epoch, true) {
-                    self.seen[g as usize] = (epoch, true);
+                if !self.is_seen(g, epoch) {
+                    self.seen[g as usize].0 = epoch;
+                    self.seen[g as usize].1 = true;
                     visible.push(g);
                 }
             }
             horizon.retain(|&(f, k)| {
-                self.seen[self.facets[f as usize].nbr[k] as usize] != (epoch, true)
+                !self.is_seen(self.facets[f as usize].nbr[k], epoch)
             });
             for &g in &holes {
                 for k in 0..6 {
                     let x = self.facets[g as usize].nbr[k];
-                    if self.seen[x as usize] != (epoch, true) {
+                    if !self.is_seen(x, epoch) {
                         horizon.push((g, k));
                     }
                 }
@@ -289,6 +336,8 @@ impl Hull {
         // vertex the ridge omits, so the neighbour across from p is the unseen facet.
         let first = self.facets.len() as u32;
         let tol = RESIDUAL * self.scale;
+        self.facets.reserve(horizon.len());
+        self.seen.reserve(horizon.len());
         for &(f, k) in &horizon {
             let old = &self.facets[f as usize];
             let g = old.nbr[k];
@@ -300,19 +349,18 @@ impl Hull {
             // weights are nonnegative, so it points outwards). Computed from the six points where
             // that loses digits.
             let (nf_, ng) = (&old.n, &self.facets[g as usize].n);
-            let (ef, eg) = (
-                dot(nf_, &p) - old.d,
-                dot(ng, &p) - self.facets[g as usize].d,
-            );
+            let (ef, eg) = (self.seen[f as usize].2, self.seen[g as usize].2);
             let mut n: V6 = std::array::from_fn(|r| -eg * nf_[r] + ef * ng[r]);
             let len = norm(&n);
             let mut plane_of = None;
             if len > 0.0 && len.is_finite() {
                 n = n.map(|x| x / len);
                 let d = (-eg * old.d + ef * self.facets[g as usize].d) / len;
-                let off = v
+                // p is on it by construction; two of the ridge's points show whether the old
+                // planes' round-off grew in the turn.
+                let off = [(k + 1) % 6, (k + 4) % 6]
                     .iter()
-                    .map(|&i| (dot(&n, &self.points[i as usize]) - d).abs())
+                    .map(|&s| (dot(&n, &self.points[v[s] as usize]) - d).abs())
                     .fold(0.0, f64::max);
                 if off <= tol {
                     plane_of = Some((n, d));
@@ -333,7 +381,7 @@ impl Hull {
                 alive: true,
                 made: [u32::MAX; 6],
             });
-            self.seen.push((0, false));
+            self.seen.push((0, false, 0.0));
             self.facets[f as usize].made[k] = nf;
             let back = self.facets[g as usize]
                 .nbr
@@ -357,14 +405,14 @@ impl Hull {
                 // the slot of the vertex being crossed), across the crossed ridge.
                 let (mut at, mut keep, mut cross) = (f, k, s);
                 let mut steps = 0;
-                let partner = loop {
+                let partner: (u32, usize) = loop {
                     steps += 1;
                     if steps > 4 * self.facets.len() {
                         result = Err(HullError::Topology);
                         break 'link;
                     }
                     let next = self.facets[at as usize].nbr[cross];
-                    if self.seen[next as usize] != (epoch, true) {
+                    if !self.is_seen(next, epoch) {
                         // (at, cross) is a horizon ridge holding the 3-face.
                         break (at, cross);
                     }
@@ -382,20 +430,16 @@ impl Hull {
                     };
                     (at, keep, cross) = (next, o, c);
                 };
+                // The partner's new facet is the partner with p in the crossed slot; the ridge it
+                // shares with nf omits the vertex in the partner's kept slot (the walk keeps the
+                // 3-face as the partner's vertices but those two slots).
                 let (pf, pk) = partner;
                 let other = self.facets[pf as usize].made[pk];
                 if other == u32::MAX || other == nf {
                     result = Err(HullError::Topology);
                     break 'link;
                 }
-                // In the partner, the ridge through p that holds the 3-face omits its `keep`
-                // vertex... the vertex of the partner's ridge not in nf's ridge.
-                let ov = self.facets[other as usize].v;
-                let mine = self.facets[nf as usize].v;
-                let Some(slot) = (0..6).find(|&q| ov[q] != ip && !mine.contains(&ov[q])) else {
-                    result = Err(HullError::Topology);
-                    break 'link;
-                };
+                let slot = keep;
                 self.facets[nf as usize].nbr[s] = other;
                 self.facets[other as usize].nbr[slot] = nf;
             }
