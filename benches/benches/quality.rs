@@ -1,7 +1,7 @@
 //! Ferrari and Canny's Q1 per grasp: the flask linearized (J = 10, 32, 64; K = 1) and its exact
-//! cones bracketed to 1e-3, both soft models. `scripts/qhull_q1.py` times scipy's ConvexHull
-//! (qhull) on the same primitive wrenches, the peer every grasp library calls; both are run in
-//! the same session by `scripts/quality_vs_qhull.sh`.
+//! cones bracketed to 1e-3, both soft models. `scripts/quality_speed.py` times scipy's
+//! ConvexHull (qhull) on the same primitive wrenches, the peer every grasp library calls, and
+//! reads this bench's medians from the same session.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sfc_core::{Grasp, Linearization, Model};

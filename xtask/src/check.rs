@@ -10,6 +10,7 @@ const FILES: &[(&str, &[&str])] = &[
     ("scaling.csv", sfc_report::csv::SCALING_COLUMNS),
     ("recommend.csv", sfc_report::csv::RECOMMEND_COLUMNS),
     ("flask-forces.csv", sfc_report::csv::FLASK_COLUMNS),
+    ("q1-standins.csv", sfc_report::csv::Q1_STANDIN_COLUMNS),
 ];
 
 /// The columns that hold words; every other column must be a number (or empty: "does not apply").
@@ -22,6 +23,8 @@ const TEXT_COLUMNS: &[&str] = &[
     "series",
     "pareto_time",
     "pareto_edges",
+    "judged_by",
+    "standin",
 ];
 
 const CHARTS: &[&str] = &[
@@ -30,6 +33,7 @@ const CHARTS: &[&str] = &[
     "accuracy-vs-cost",
     "scaling",
     "bracket-vs-excess",
+    "q1-error-vs-edges",
 ];
 
 pub fn check(dir: &Path) -> Result<String, String> {

@@ -108,8 +108,10 @@ fn main() -> ExitCode {
                      for both, {} where clarabel is wrong or gives no answer and native's answer is \
                      certified (of them {} where clarabel's forces balance only up to a residual \
                      that native's certificate weighs at the limit), {} that neither backend \
-                     answers (listed below as undecided), {} disagreements; {} infeasible \
-                     answers without an accepted certificate",
+                     answers (listed below as undecided), {} disagreements (of them {} optima of \
+                     native below the rigorous lower bound of the two backends' dual points); {} \
+                     optima of clarabel below that bound; {} infeasible answers without an \
+                     accepted certificate",
                     first + cases,
                     r.cases,
                     r.wrenches,
@@ -122,6 +124,8 @@ fn main() -> ExitCode {
                     r.refuted,
                     r.undecided.len(),
                     r.disagreements.len(),
+                    r.below,
+                    r.clarabel_below,
                     r.uncertified
                 );
             } else {

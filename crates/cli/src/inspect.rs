@@ -16,7 +16,12 @@ pub(crate) fn inspect(
 }
 
 /// The report of `sfc inspect` for the grasp `name` of `contacts`, linearized by `(j, k)`.
-pub fn inspect_report(name: &str, contacts: &[Contact], j: usize, k: usize) -> Result<Value, Failure> {
+pub fn inspect_report(
+    name: &str,
+    contacts: &[Contact],
+    j: usize,
+    k: usize,
+) -> Result<Value, Failure> {
     let g = grasp(contacts, linearization(j, k)?)?;
     let contacts: Vec<Value> = g
         .contacts()

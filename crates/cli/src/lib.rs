@@ -33,8 +33,8 @@ pub mod solve;
 mod study;
 
 pub use closure::closure_report;
-pub use inspect::inspect_report;
 pub use input::Failure;
+pub use inspect::inspect_report;
 pub use quality::{QualitySpec, quality_report};
 pub use recommend::recommend_report;
 pub use scenario::{FLASK_MODELS, MAX_FLASK_POINTS, flask_json};

@@ -259,6 +259,8 @@ pub(crate) fn study(req: &Request, stdin: &mut dyn Read, progress: bool) -> Resu
                 "linearization": Some(&r.linearization).filter(|l| !l.is_empty()),
                 "edges_per_contact": r.edges_per_contact,
                 "excess_p95": r.excess_p95,
+                "judged_by": r.judged_by,
+                "q1_error_p95": r.q1_error_p95,
             })
         })
         .collect();

@@ -684,6 +684,9 @@ fn study_writes_every_file_and_its_paper_cell_equals_sfc_solve() {
         "accuracy-vs-cost.png",
         "bracket-vs-excess.svg",
         "bracket-vs-excess.png",
+        "q1-standins.csv",
+        "q1-error-vs-edges.svg",
+        "q1-error-vs-edges.png",
         "flask-forces.csv",
         "fig3-flask-forces.svg",
         "fig3-flask-forces.png",
@@ -760,12 +763,30 @@ fn study_writes_every_file_and_its_paper_cell_equals_sfc_solve() {
         number("excess_median")
     );
     assert_eq!(paper["accuracy_samples"], "301");
+    // The grasp's Q1 error there: `sfc quality` at the cell against its exact bracket.
+    let q = json(&sfc(
+        &["quality", "-", "--j", "10", "--k", "1"],
+        Some(&flask_text),
+    ));
+    let e = json(&sfc(
+        &["quality", "-", "--exact", "--tolerance", "1e-4"],
+        Some(&flask_text),
+    ));
+    let num = |v: &serde_json::Value, key: &str| v[key].as_f64().expect(key);
+    let error = 1.0 - num(&q, "q1") / (0.5 * (num(&e, "q1_lower") + num(&e, "q1_upper")));
+    assert_eq!(paper["q1_samples"], "1");
+    assert!(
+        (number("q1_error_median") - error).abs() < 1e-9,
+        "{} vs {error}",
+        number("q1_error_median")
+    );
     let readme = std::fs::read_to_string(out.join("README.md")).expect("README.md");
     for section in [
         "Recommended (J, K) per tolerance",
         "Where linearizing stops paying",
         "MuJoCo's and GraspIt!'s linearizations against the Pareto front",
         "The forces along the trajectories",
+        "Grasp quality: Ferrari and Canny's Q1",
     ] {
         assert!(readme.contains(section), "README.md lacks {section}");
     }

@@ -61,6 +61,58 @@ fn objective(contacts: &[Contact], w: &Wrench, u: &Wrench) -> Result<(), Certifi
     }
 }
 
+/// A lower bound on the least `s` that balances `w_ext` in the **exact** cones of `contacts`,
+/// proved by the point `u` (N^-1, (N mm)^-1): by weak duality (LP (24) with the exact cones),
+/// every balancing distribution has `s >= -w_ext^T u / max(1, max_i load_i(u))`, `u` scaled back
+/// into the polar set by its largest load ([`crate::Model::polar_load`]). The bound is rounded
+/// against itself: the objective's round-off is subtracted and every load's added
+/// ([`load_with_roundoff`]), so that no rounding of the sums makes it exceed the exact value.
+/// `None` if `u` is not finite or proves nothing positive.
+pub fn exact_lower_bound(contacts: &[Contact], w_ext: &Wrench, u: &Wrench) -> Option<f64> {
+    if u.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let terms: f64 = (0..6).map(|i| (w_ext[i] * u[i]).abs()).sum();
+    let objective = -w_ext.dot(u) - 4.0 * f64::EPSILON * terms;
+    let mut worst = 1.0_f64;
+    for c in contacts {
+        let (load, err) = load_with_roundoff(c, u);
+        if !(load + err).is_finite() {
+            return None;
+        }
+        worst = worst.max(load + err);
+    }
+    let bound = objective / worst;
+    (bound.is_finite() && bound > 0.0).then_some(bound)
+}
+
+/// A contact's exact load `g_n + h(g)` at `u` (`g = G_i^T u`, [`Contact::dual`]) and a bound on
+/// its round-off. Each entry of `g` is two three-term dot products and their sum, the arm
+/// `u_m x r` rounded too: at most six roundings of half an ulp, so within `3 eps` of the sum of
+/// the terms' sizes, bounded here by `4 eps`; `h` is sublinear and even, so an error `e` in `g`
+/// moves the load by at most `e_n + h(|e|)`, which is [`crate::Model::polar_load`] of the
+/// entries' bounds; `h`'s own evaluation (a hypot and a product or two) adds `4 eps` of its
+/// value. The objective's six products and five sums are within `3 eps` of their sizes, bounded
+/// by `4 eps` in [`exact_lower_bound`].
+pub fn load_with_roundoff(c: &Contact, u: &Wrench) -> (f64, f64) {
+    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+    let g = c.dual(&uv);
+    let load = c.model().polar_load(&g);
+    let um = (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]).sqrt();
+    let arm = um * c.position().norm();
+    let abs_dot =
+        |d: &crate::Vec3, off: usize| (0..3).map(|k| (d[k] * u[off + k]).abs()).sum::<f64>();
+    let e = |d: &crate::Vec3| 4.0 * f64::EPSILON * (abs_dot(d, 0) + arm);
+    let entries = [
+        e(c.normal()),
+        e(c.o()),
+        e(c.t()),
+        4.0 * f64::EPSILON * abs_dot(c.normal(), 3),
+    ];
+    let err = c.model().polar_load(&entries) + 4.0 * f64::EPSILON * (load - g[0]).abs();
+    (load, err)
+}
+
 /// Checks that `u` certifies that `w_ext` cannot be balanced in the **exact** cones (eq. 5, 6).
 pub fn certifies_infeasible(
     contacts: &[Contact],

@@ -445,11 +445,15 @@ mod tests {
             let s = m.support_edge(&g);
             let attained: f64 = s.iter().zip(&g).map(|(a, b)| a * b).sum();
             assert!((attained - m.polar_load(&g)).abs() < 1e-14, "{m:?}");
-            assert!(
-                m.cone_margin(&s).abs() < 1e-14,
-                "{m:?}: {}",
-                m.cone_margin(&s)
-            );
+            // On the cone's boundary; the frictionless cone is the ray itself, so its edge has
+            // the margin f_n = 1.
+            let margin = m.cone_margin(&s);
+            let expected = if matches!(m, Model::Frictionless) {
+                1.0
+            } else {
+                0.0
+            };
+            assert!((margin - expected).abs() < 1e-14, "{m:?}: {margin}");
         }
     }
 

@@ -28,6 +28,12 @@ pub struct Distribution {
     pub forces: Vec<ContactForce>,
     /// What the solve cost.
     pub counters: Counters,
+    /// The evidence of optimality, where the method gives it: a point `u` of the polar set of
+    /// the cones it solved in (N^-1, (N mm)^-1) whose objective `-w_ext^T u` bounds the least
+    /// `s` from below (weak duality, LP (24)). For the exact cones,
+    /// [`crate::exact_lower_bound`] turns it into a bound with its round-off bounded. `None`
+    /// where the method gives none.
+    pub dual: Option<Wrench>,
 }
 
 /// Why a method returned no forces.

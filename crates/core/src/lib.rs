@@ -42,7 +42,7 @@ mod testing;
 pub use balance::Balance;
 pub use certificate::{
     CertificateError, certifies_infeasible, certifies_infeasible_linearized, exact_certificate,
-    linearized_certificate, support_dual, wrench_size,
+    exact_lower_bound, linearized_certificate, load_with_roundoff, support_dual, wrench_size,
 };
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{

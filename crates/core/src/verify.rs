@@ -187,6 +187,7 @@ mod tests {
             s: f0 + f1,
             forces: vec![[f0, 0.0, 0.0, 0.0], [f1, 0.0, 0.0, 0.0]],
             counters: Default::default(),
+            dual: None,
         }
     }
 

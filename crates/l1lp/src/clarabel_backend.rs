@@ -162,6 +162,7 @@ impl Backend for ClarabelModel {
             s,
             forces,
             counters,
+            dual: None,
         }))
     }
 }

@@ -299,6 +299,7 @@ impl Backend for HighsModel {
                         s,
                         forces,
                         counters,
+                        dual: None,
                     }))
                 }
             }

@@ -89,6 +89,7 @@ impl Distributor for HighsRaw {
                 s: 0.0,
                 forces: vec![[0.0; 4]; self.grasp.contacts().len()],
                 counters: Counters::default(),
+                dual: None,
             });
         }
         let mut pb = RowProblem::default();
@@ -138,6 +139,7 @@ impl Distributor for HighsRaw {
                     s,
                     forces: self.grasp.forces_from_lambda(&lambda),
                     counters: Counters::default(),
+                    dual: None,
                 })
             }
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {

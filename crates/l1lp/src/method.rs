@@ -115,6 +115,7 @@ impl<B: Backend> Distributor for L1lp<B> {
                 s: 0.0,
                 forces: vec![[0.0; 4]; self.grasp.contacts().len()],
                 counters: Counters::default(),
+                dual: None,
             });
         }
         match self.backend.decide(&self.grasp, &self.reduced, &rhs)? {

@@ -198,6 +198,7 @@ impl Backend for MicroLpModel {
             s,
             forces,
             counters: Counters::default(),
+            dual: None,
         }))
     }
 }

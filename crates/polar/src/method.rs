@@ -559,6 +559,7 @@ impl Distributor for Polar {
                 iterations: 0,
                 step4_corrections: u64::from(corrected),
             },
+            dual: None,
         })
     }
 }

@@ -204,9 +204,13 @@ fn start(
             }
         }
     }
-    let mut hull = match Hull::simplex_in(arena.take().unwrap_or_default(), std::array::from_fn(|k| chosen[k])) {
+    let mut hull = match Hull::simplex_in(
+        arena.take().unwrap_or_default(),
+        std::array::from_fn(|k| chosen[k]),
+    ) {
         Ok(h) => h,
-        Err((back, e)) => {
+        Err(back) => {
+            let (back, e) = *back;
             *arena = Some(back);
             return Err(e.into());
         }

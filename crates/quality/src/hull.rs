@@ -158,7 +158,7 @@ impl Hull {
     /// The simplex of seven affinely independent points.
     #[cfg(test)]
     pub fn simplex(points: [V6; 7]) -> Result<Hull, HullError> {
-        Hull::simplex_in(Arena::default(), points).map_err(|(_, e)| e)
+        Hull::simplex_in(Arena::default(), points).map_err(|b| b.1)
     }
 
     /// The hull's memory, for the next one.
@@ -174,7 +174,7 @@ impl Hull {
     }
 
     /// [`Hull::simplex`] in the memory of an earlier hull (handed back on an error).
-    pub fn simplex_in(mut arena: Arena, points: [V6; 7]) -> Result<Hull, (Arena, HullError)> {
+    pub fn simplex_in(mut arena: Arena, points: [V6; 7]) -> Result<Hull, Box<(Arena, HullError)>> {
         arena.points.clear();
         arena.facets.clear();
         arena.seen.clear();
@@ -188,7 +188,7 @@ impl Hull {
             let nbr: [u32; 6] = v;
             let Some((n, d)) = plane(&v.map(|i| points[i as usize]), &interior) else {
                 arena.facets = facets;
-                return Err((arena, HullError::Degenerate));
+                return Err(Box::new((arena, HullError::Degenerate)));
             };
             facets.push(Facet {
                 v,
@@ -320,9 +320,7 @@ impl Hull {
                     visible.push(g);
                 }
             }
-            horizon.retain(|&(f, k)| {
-                !self.is_seen(self.facets[f as usize].nbr[k], epoch)
-            });
+            horizon.retain(|&(f, k)| !self.is_seen(self.facets[f as usize].nbr[k], epoch));
             for &g in &holes {
                 for k in 0..6 {
                     let x = self.facets[g as usize].nbr[k];

@@ -12,12 +12,13 @@
 //! ```
 //!
 //! in the scaled rows (moments over `L`): the farthest point of the polar method's own
-//! 6-dimensional set. For linearized cones `P` is a polytope and its farthest vertex gives Q1
-//! exactly ([`linearized`], by the branch and bound of [`farthest`]). For the exact cones (eq. 5,
-//! 6) `P` is convex but curved; inscribed polytopes contain it and circumscribe nothing, so their
-//! farthest vertex bounds Q1 from below, and any point of the exact polar set bounds it from
-//! above: [`exact`] brackets it between the two, cutting the polytope where its farthest vertex
-//! leaves the exact set until the bracket is as narrow as asked. [`friction_margin`] is the
+//! 6-dimensional set, or, the same number, the distance from the origin to the boundary of `Q`.
+//! It is found by an expanding polytope on `Q`'s support function ([`depth`]): a hull of
+//! points of `Q` grows towards `Q`'s nearest facet. For linearized cones `Q` is a polytope and
+//! the expansion ends on its nearest facet exactly ([`linearized`]). For the exact cones (eq. 5,
+//! 6) `Q` is curved: the hull's nearest facet bounds Q1 from below, the support value along its
+//! normal (a point of the exact polar set) from above, and [`exact`] grows the hull until the
+//! two are as close as asked. [`friction_margin`] is the
 //! least factor on the friction coefficients at which the grasp stays force closure.
 //!
 //! ```

@@ -37,6 +37,12 @@ pub const SWEEP_COLUMNS: &[&str] = &[
     "gap_max",
     "bracket_violations",
     "unproven",
+    "q1_error_median",
+    "q1_error_p95",
+    "q1_error_max",
+    "q1_samples",
+    "q1_failures",
+    "q1_time_median_ns",
 ];
 
 /// `reports/scaling.csv`'s columns.
@@ -65,6 +71,22 @@ pub const RECOMMEND_COLUMNS: &[&str] = &[
     "time_median_ns",
     "scenario",
     "linearization",
+    "judged_by",
+    "q1_error_p95",
+    "q1_time_median_ns",
+];
+
+/// `reports/q1-standins.csv`'s columns.
+pub const Q1_STANDIN_COLUMNS: &[&str] = &[
+    "scenario",
+    "model",
+    "standin",
+    "edges_per_contact",
+    "q1_error_median",
+    "q1_error_p95",
+    "q1_error_max",
+    "q1_samples",
+    "q1_failures",
 ];
 
 /// `reports/flask-forces.csv`'s columns.
@@ -161,6 +183,12 @@ pub fn sweep(study: &Study) -> String {
                 r.gap_max.field(),
                 r.bracket_violations.field(),
                 r.unproven.field(),
+                r.q1_error_median.field(),
+                r.q1_error_p95.field(),
+                r.q1_error_max.field(),
+                r.q1_samples.field(),
+                r.q1_failures.field(),
+                r.q1_time_median_ns.field(),
             ]
         }),
     )
@@ -203,6 +231,29 @@ pub fn recommend(study: &Study) -> String {
                 r.time_median_ns.field(),
                 r.scenario.field(),
                 r.linearization.field(),
+                r.judged_by.field(),
+                r.q1_error_p95.field(),
+                r.q1_time_median_ns.field(),
+            ]
+        }),
+    )
+}
+
+/// `q1-standins.csv`.
+pub fn q1_standins(study: &Study) -> String {
+    table(
+        Q1_STANDIN_COLUMNS,
+        study.q1_standins.iter().map(|r| {
+            vec![
+                r.scenario.field(),
+                r.model.field(),
+                r.standin.field(),
+                r.edges_per_contact.field(),
+                r.q1_error_median.field(),
+                r.q1_error_p95.field(),
+                r.q1_error_max.field(),
+                r.q1_samples.field(),
+                r.q1_failures.field(),
             ]
         }),
     )

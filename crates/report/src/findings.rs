@@ -6,7 +6,7 @@
 //! linearized one) are one function each.
 
 use sfc_study::Study;
-use sfc_study::recommend::pareto;
+use sfc_study::recommend::{Judge, pareto};
 use sfc_study::sweep::SweepRow;
 use std::fmt::Write as _;
 use std::time::Duration;
@@ -228,13 +228,15 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
          | file | what |\n|---|---|\n\
          | `sweep.csv` | one row per scenario, model, (J, K) cell and method: excess against the exact SOCP (median, p95, max), time, pivots/iterations, Step-4 corrections, Pareto flags; for the polar rows the certified gap (median, max) and bracket violations |\n\
          | `scaling.csv` | time per solve against ml for every method, varying m and l separately, with the fitted log-log slope and its 95% interval |\n\
-         | `recommend.csv` | the cheapest (J, K) per model whose p95 excess is within 0.1, 0.01, 0.001 |\n\
+         | `recommend.csv` | the cheapest (J, K) per model whose p95 excess (`judged_by = excess`), or p95 Q1 error (`judged_by = q1`), is within 0.1, 0.01, 0.001 |\n\
+         | `q1-standins.csv` | MuJoCo's pyramid, GraspIt!'s rings and the 8-edge point cone without spin friction, judged on Q1 against the exact soft-finger Q1 |\n\
          | `flask-forces.csv` | every finger's f_n, f_o, f_t, f_s along the flask trajectory, polar and SOCP |\n\
          | `fig1-linearization.{{svg,png}}` | the paper's Fig. 1: S_l and S_e with their inscribed polytopes |\n\
          | `fig3-flask-forces.{{svg,png}}` | the paper's Fig. 3: finger forces on the flask, polar solid, SOCP dashed |\n\
          | `accuracy-vs-cost.{{svg,png}}` | p95 excess against time per solve and against edges per contact, Pareto fronts, MuJoCo and GraspIt! labelled |\n\
          | `scaling.{{svg,png}}` | log-log time against ml per method, slopes in the legend |\n\
-         | `bracket-vs-excess.{{svg,png}}` | per (J, K) cell, the certified gap (circumscribed cones, no SOCP) against the true excess, max and median |\n"
+         | `bracket-vs-excess.{{svg,png}}` | per (J, K) cell, the certified gap (circumscribed cones, no SOCP) against the true excess, max and median |\n\
+         | `q1-error-vs-edges.{{svg,png}}` | per (J, K) cell, the p95 Q1 error against edges per contact, the stand-ins marked |\n"
     );
 
     // 1. The paper's example.
@@ -425,6 +427,14 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
     }
     o.push('\n');
 
+    // 7. Q1.
+    let _ = writeln!(
+        o,
+        "## 7. Grasp quality: Ferrari and Canny's Q1 for soft fingers\n"
+    );
+    o.push_str(&q1_findings(study, |_| true));
+    o.push('\n');
+
     // The exact reference.
     let _ = writeln!(
         o,
@@ -587,7 +597,11 @@ fn recommendations(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
          tolerance (`recommend.csv`):\n\n\
          | scenario | model | tolerance | (J, K) | edges | excess p95 | time (polar cold) |\n|---|---|---|---|---|---|---|"
     );
-    for r in study.recommend.iter().filter(|r| scenario(&r.scenario)) {
+    for r in study
+        .recommend
+        .iter()
+        .filter(|r| scenario(&r.scenario) && r.judged_by == Judge::Excess.name())
+    {
         let _ = writeln!(
             o,
             "| {} | {} | {} | {} | {} | {} | {} |",
@@ -606,6 +620,166 @@ fn recommendations(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
         );
     }
     o
+}
+
+/// A recommended cell, in words.
+fn recommended_cell(r: &sfc_study::recommend::RecommendRow) -> String {
+    match (r.j, r.k) {
+        (Some(j), Some(k)) if r.linearization == "graspit" => format!("GraspIt! ({j}, {k})"),
+        (Some(j), Some(k)) => format!("({j}, {k})"),
+        _ => "none in the grid".to_string(),
+    }
+}
+
+/// Ferrari and Canny's Q1 of the sets whose name passes `scenario`: the exact reference, which
+/// `(J, K)` each tolerance needs, the paper's cell, and the field's stand-ins for the soft finger.
+fn q1_findings(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "Ferrari and Canny's Q1 (the radius of the largest ball of wrenches, `|(f, m / L)|` with `L` \
+         the grasp's characteristic length, inside the wrench space of total normal force 1) of the \
+         linearized cones against the exact cones' Q1 of the same grasp: the error is \
+         `1 - Q1_lin / Q1_exact`, per grasp, with the exact Q1 bracketed by `sfc-quality` to a \
+         relative width of {:e} (smaller errors are not resolved). Grasps that the exact cones do \
+         not make force closure have Q1 = 0 and no error.\n\n\
+         | scenario | model | grasps with a bracket | not force closure | exact Q1 failed |\n\
+         |---|---|---|---|---|",
+        sfc_study::q1::TOL
+    );
+    for s in study.sets.iter().filter(|s| scenario(&s.scenario)) {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} |",
+            s.scenario, s.model, s.q1_bracketed, s.q1_not_closure, s.q1_failures
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nThe cheapest cell (fewest edges per contact, ties by the time of one Q1) whose p95 Q1 \
+         error is within the tolerance (`recommend.csv`, `judged_by = q1`):\n"
+    );
+    let q1_rows: Vec<_> = study
+        .recommend
+        .iter()
+        .filter(|r| scenario(&r.scenario) && r.judged_by == Judge::Q1.name())
+        .collect();
+    let mut groups: Vec<(&str, &str)> = Vec::new();
+    for r in &q1_rows {
+        if !groups.contains(&(r.scenario.as_str(), r.model.as_str())) {
+            groups.push((r.scenario.as_str(), r.model.as_str()));
+        }
+    }
+    for (sc, model) in &groups {
+        let needs: Vec<String> = q1_rows
+            .iter()
+            .filter(|r| r.scenario == *sc && r.model == *model)
+            .map(|r| {
+                format!(
+                    "within {}% needs (J, K) = {}{}",
+                    r.tolerance * 100.0,
+                    recommended_cell(r),
+                    match (r.edges_per_contact, r.q1_error_p95) {
+                        (Some(e), Some(p)) => format!(
+                            " ({e} edges, p95 {}, {} per Q1)",
+                            pct(Some(p)),
+                            us(r.q1_time_median_ns)
+                        ),
+                        _ => String::new(),
+                    }
+                )
+            })
+            .collect();
+        let _ = writeln!(o, "- {sc}, {model}: Q1 {}.", needs.join("; "));
+    }
+    let _ = writeln!(
+        o,
+        "\nThe paper's J = 10, K = 1 (polar rows of `sweep.csv`):\n\n\
+         | scenario | model | grasps | Q1 error median | p95 | max | time per Q1 |\n\
+         |---|---|---|---|---|---|---|"
+    );
+    for r in study.sweep.iter().filter(|r| {
+        scenario(&r.scenario)
+            && r.method == "polar"
+            && r.linearization == "paper"
+            && r.j == Some(10)
+            && r.k == Some(1)
+    }) {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.scenario,
+            r.model,
+            r.q1_samples,
+            pct(r.q1_error_median),
+            pct(r.q1_error_p95),
+            pct(r.q1_error_max),
+            us(r.q1_time_median_ns)
+        );
+    }
+    let standins: Vec<_> = study
+        .q1_standins
+        .iter()
+        .filter(|r| scenario(&r.scenario))
+        .collect();
+    if !standins.is_empty() {
+        let _ = writeln!(
+            o,
+            "\nThe field's stand-ins for the soft finger, each against the exact soft-finger Q1 of the \
+         same grasps (`q1-standins.csv`): MuJoCo's pyramid (J = 4, K = 1 on the soft model), \
+         GraspIt!'s rings, and a point contact of the same `mu` with no spin friction and 8 edges \
+         (the usual dataset setting):\n\n\
+         | scenario | model | stand-in | edges | grasps | Q1 error median | p95 | max |\n\
+         |---|---|---|---|---|---|---|---|"
+        );
+        for r in &standins {
+            let _ = writeln!(
+                o,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                r.scenario,
+                r.model,
+                standin_name(&r.standin),
+                r.edges_per_contact.map_or("-".into(), |e| e.to_string()),
+                r.q1_samples,
+                pct(r.q1_error_median),
+                pct(r.q1_error_p95),
+                pct(r.q1_error_max)
+            );
+        }
+        let mut keys: Vec<(&str, &str)> = Vec::new();
+        for r in &standins {
+            if !keys.contains(&(r.scenario.as_str(), r.model.as_str())) {
+                keys.push((r.scenario.as_str(), r.model.as_str()));
+            }
+        }
+        o.push('\n');
+        for (sc, model) in keys {
+            let errs: Vec<String> = standins
+                .iter()
+                .filter(|r| r.scenario == sc && r.model == model)
+                .map(|r| {
+                    format!(
+                        "{} by {} (median; p95 {})",
+                        standin_name(&r.standin),
+                        pct(r.q1_error_median),
+                        pct(r.q1_error_p95)
+                    )
+                })
+                .collect();
+            let _ = writeln!(o, "- {sc}, {model}: on Q1, {} err.", errs.join(", "));
+        }
+    }
+    o
+}
+
+/// A stand-in's name in the findings.
+fn standin_name(name: &str) -> &str {
+    match name {
+        "mujoco-pyramid" => "MuJoCo's pyramid",
+        "graspit" => "GraspIt!'s rings",
+        "point-cone-8" => "the 8-edge point cone",
+        other => other,
+    }
 }
 
 /// The exact reference checked against clarabel, and the exact answer's time against the
@@ -713,9 +887,11 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
         o,
         "## Files\n\n| file | what |\n|---|---|\n\
          | `sweep.csv` | one row per set, (J, K) cell and method: excess against the exact answer (median, p95, max), time, pivots/iterations, Step-4 corrections, Pareto flags; for the polar rows the certified gap and bracket violations (the columns of the project's reports/sweep.csv) |\n\
-         | `recommend.csv` | per set, the cheapest (J, K) whose p95 excess is within 0.1, 0.01, 0.001 |\n\
+         | `recommend.csv` | per set, the cheapest (J, K) whose p95 excess (`judged_by = excess`), or p95 Q1 error (`judged_by = q1`), is within 0.1, 0.01, 0.001 |\n\
+         | `q1-standins.csv` | per soft set, MuJoCo's pyramid, GraspIt!'s rings and the 8-edge point cone without spin friction, judged on Q1 against the exact soft-finger Q1 |\n\
          | `accuracy-vs-cost.{{svg,png}}` | p95 excess against time per solve and against edges per contact, one point per cell, Pareto fronts, MuJoCo and GraspIt! labelled, the exact answer's time dashed |\n\
-         | `bracket-vs-excess.{{svg,png}}` | per cell, the certified gap (circumscribed cones, no exact solve) against the true excess |"
+         | `bracket-vs-excess.{{svg,png}}` | per cell, the certified gap (circumscribed cones, no exact solve) against the true excess |\n\
+         | `q1-error-vs-edges.{{svg,png}}` | per cell, the p95 Q1 error against edges per contact, the stand-ins marked |"
     );
     for t in &study.trajectories {
         let _ = writeln!(
@@ -765,6 +941,8 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
         "\n## MuJoCo's and GraspIt!'s linearizations against the Pareto front\n\nPolar method, per set."
     );
     o.push_str(&against_front(study, all));
+    let _ = writeln!(o, "\n## Grasp quality: Ferrari and Canny's Q1\n");
+    o.push_str(&q1_findings(study, all));
     if !study.trajectories.is_empty() {
         let _ = writeln!(
             o,

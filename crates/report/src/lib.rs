@@ -71,17 +71,18 @@ fn write_file(path: PathBuf, text: &str) -> Result<PathBuf, ReportError> {
     Ok(path)
 }
 
-/// Writes the four CSV files into `dir`; returns their paths.
+/// Writes the five CSV files into `dir`; returns their paths.
 pub fn write_csv(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     Ok(vec![
         write_file(dir.join("sweep.csv"), &csv::sweep(study))?,
         write_file(dir.join("scaling.csv"), &csv::scaling(study))?,
         write_file(dir.join("recommend.csv"), &csv::recommend(study))?,
         write_file(dir.join("flask-forces.csv"), &csv::flask(study))?,
+        write_file(dir.join("q1-standins.csv"), &csv::q1_standins(study))?,
     ])
 }
 
-/// Draws the five charts into `dir` (SVG and PNG each); returns their paths.
+/// Draws the six charts into `dir` (SVG and PNG each); returns their paths.
 pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = Vec::new();
     out.extend(charts::write(&charts::Fig1 { j: 10, k: 3 }, dir)?);
@@ -109,10 +110,18 @@ pub fn write_charts(study: &Study, dir: &Path) -> Result<Vec<PathBuf>, ReportErr
         },
         dir,
     )?);
+    out.extend(charts::write(
+        &charts::Q1Error {
+            rows: &study.sweep,
+            standins: &study.q1_standins,
+            scenario: Some("random"),
+        },
+        dir,
+    )?);
     Ok(out)
 }
 
-/// Everything of reports/: the four CSV files, the five charts and README.md (with the
+/// Everything of reports/: the five CSV files, the six charts and README.md (with the
 /// findings of [`findings::readme`]); returns the paths written.
 pub fn write_reports(
     study: &Study,
@@ -138,8 +147,9 @@ pub fn trajectory_chart(set: &str) -> String {
     format!("fig3-{set}-forces")
 }
 
-/// The folder of `sfc study` on a user's files: `sweep.csv`, `recommend.csv`, the
-/// `accuracy-vs-cost` and `bracket-vs-excess` charts of every set, for each trajectory its
+/// The folder of `sfc study` on a user's files: `sweep.csv`, `recommend.csv`,
+/// `q1-standins.csv`, the `accuracy-vs-cost`, `bracket-vs-excess` and `q1-error-vs-edges` charts
+/// of every set, for each trajectory its
 /// forces (CSV and the Fig. 3 chart), and README.md ([`findings::user_readme`]); returns the
 /// paths written.
 pub fn write_user(
@@ -150,6 +160,7 @@ pub fn write_user(
     let mut out = vec![
         write_file(dir.join("sweep.csv"), &csv::sweep(study))?,
         write_file(dir.join("recommend.csv"), &csv::recommend(study))?,
+        write_file(dir.join("q1-standins.csv"), &csv::q1_standins(study))?,
     ];
     for t in &study.trajectories {
         out.push(write_file(
@@ -167,6 +178,14 @@ pub fn write_user(
     out.extend(charts::write(
         &charts::BracketVsExcess {
             rows: &study.sweep,
+            scenario: None,
+        },
+        dir,
+    )?);
+    out.extend(charts::write(
+        &charts::Q1Error {
+            rows: &study.sweep,
+            standins: &study.q1_standins,
             scenario: None,
         },
         dir,

@@ -284,6 +284,7 @@ impl Clarabel {
                 s: 0.0,
                 forces: vec![[0.0; 4]; m],
                 counters: Counters::default(),
+                dual: None,
             }));
         }
         let rhs = rhs.values;
@@ -331,10 +332,19 @@ impl Clarabel {
         if !self.space.believable(s / cn) {
             return Ok(None);
         }
+        // The multipliers of the equality rows, a point of LP (24)'s `u`-space (either sign, by
+        // clarabel's convention): the one whose objective is the larger is the evidence.
+        let u = self.space.lift(&sol.z[..self.space.rank()]);
+        let dual = if -w_ext.dot(&u) >= w_ext.dot(&u) {
+            u
+        } else {
+            -u
+        };
         Ok(Some(Distribution {
             s,
             forces,
             counters,
+            dual: Some(dual),
         }))
     }
 }

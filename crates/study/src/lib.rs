@@ -6,7 +6,10 @@
 //!   accuracy pass runs in parallel (rayon), the timings one at a time.
 //! - [`scaling`]: time per solve against `ml` for every method, with log-log slopes.
 //! - [`flask`]: the paper's Fig. 3 data.
-//! - [`recommend`]: the cheapest cell per tolerance, and the Pareto front.
+//! - [`q1`]: Ferrari and Canny's Q1 of every cell against the exact cones' of the same grasp,
+//!   and of the field's stand-ins for the soft finger.
+//! - [`recommend`]: the cheapest cell per tolerance (judged by the excess, and by Q1), and the
+//!   Pareto front.
 //! - [`certify`]: the certified gap (inscribed and circumscribed cones, no SOCP) and the
 //!   cheapest `(J, K)` for a user's own grasp and wrenches.
 //!
@@ -32,6 +35,7 @@ pub mod certify;
 pub mod config;
 pub mod flask;
 pub mod methods;
+pub mod q1;
 pub mod recommend;
 pub mod scaling;
 pub mod sets;
@@ -71,6 +75,8 @@ pub struct Study {
     pub sets: Vec<sweep::SetSummary>,
     /// `reports/scaling.csv`.
     pub scaling: Vec<scaling::ScalingRow>,
+    /// `reports/q1-standins.csv`: the field's stand-ins for the soft finger, judged on Q1.
+    pub q1_standins: Vec<q1::StandinRow>,
     /// `reports/recommend.csv`.
     pub recommend: Vec<recommend::RecommendRow>,
     /// `reports/flask-forces.csv`.
@@ -126,7 +132,7 @@ pub fn sweep_sets(
             methods.insert(0, needed);
         }
     }
-    let (sweep, summaries) = sweep::run(config, sets, &methods, progress);
+    let (sweep, summaries, q1_standins) = sweep::run(config, sets, &methods, progress);
     progress.stage("exact reference against clarabel (sample)", 1);
     let crosscheck = sweep::crosscheck(sets);
     progress.tick();
@@ -134,6 +140,7 @@ pub fn sweep_sets(
     Study {
         sweep,
         sets: summaries,
+        q1_standins,
         recommend,
         crosscheck,
         ..Study::default()

@@ -110,6 +110,13 @@ pub struct SoakReport {
     pub false_feasible: u64,
     /// See `false_infeasible`.
     pub apart: u64,
+    /// In the exact soak: native's optima more than `GAP_TOL` below the best rigorous lower bound
+    /// that the two backends' dual points prove (each with its round-off bounded,
+    /// [`sfc_core::exact_lower_bound`]); each is a disagreement too.
+    pub below: u64,
+    /// In the exact soak: clarabel's optima below that bound (counted in `clarabel_wrong` where
+    /// native's answer is certified).
+    pub clarabel_below: u64,
     /// Every method's statuses, by its name (in the linear soak also the exact solver's on the
     /// same wrenches, `socp`, for comparison).
     pub status: BTreeMap<String, StatusCounts>,
@@ -138,11 +145,13 @@ enum Comparison {
     Disagree(Kind, String),
 }
 
-/// What kind of disagreement, polar against the l1lp backend.
+/// What kind of disagreement, polar against the l1lp backend (or, in the exact soak, native's
+/// optimum below the rigorous lower bound).
 enum Kind {
     FalseInfeasible,
     FalseFeasible,
     Apart,
+    Below,
     Other,
 }
 
@@ -217,7 +226,7 @@ impl SoakReport {
                     Kind::FalseInfeasible => self.false_infeasible += 1,
                     Kind::FalseFeasible => self.false_feasible += 1,
                     Kind::Apart => self.apart += 1,
-                    Kind::Other => {}
+                    Kind::Below | Kind::Other => {}
                 }
                 self.disagreements.push(entry(detail));
             }
@@ -254,6 +263,8 @@ impl SoakReport {
         self.false_infeasible += p.false_infeasible;
         self.false_feasible += p.false_feasible;
         self.apart += p.apart;
+        self.below += p.below;
+        self.clarabel_below += p.clarabel_below;
         for (name, c) in p.status {
             self.status.entry(name).or_default().add(c);
         }
@@ -267,27 +278,64 @@ impl SoakReport {
     }
 }
 
-/// Native against clarabel on one wrench: `n` and `c` their answers, `native` the native solver
-/// (for its certified interval of the last optimum).
+/// The best lower bound on the exact least `s` that the two answers' evidence proves, each dual
+/// point's bound with its round-off bounded ([`sfc_core::exact_lower_bound`]).
+fn rigorous_lower(
+    contacts: &[Contact],
+    w: &Wrench,
+    answers: [&Result<Distribution, DistributeError>; 2],
+) -> Option<f64> {
+    answers
+        .into_iter()
+        .filter_map(|r| r.as_ref().ok()?.dual.as_ref())
+        .filter_map(|u| sfc_core::exact_lower_bound(contacts, w, u))
+        .reduce(f64::max)
+}
+
+/// Whether an optimum `s` lies more than [`GAP_TOL`](sfc_socp::GAP_TOL) below the bound `lower`.
+fn below(s: f64, lower: Option<f64>) -> bool {
+    lower.is_some_and(|l| s < l - sfc_socp::GAP_TOL * s.abs().max(l))
+}
+
+/// Native against clarabel on one wrench: `n` and `c` their answers. Every optimum of either is
+/// held to the best rigorous lower bound the two answers' dual points prove ([`rigorous_lower`]):
+/// native's below it by more than `GAP_TOL` is a disagreement, clarabel's is clarabel wrong.
 fn compare_exact(
     contacts: &[Contact],
     w: &Wrench,
     n: &Result<Distribution, DistributeError>,
     c: &Result<Distribution, DistributeError>,
-    native: &sfc_socp::Native,
 ) -> Comparison {
     let (jn, jc) = (Judged::of(contacts, w, n), Judged::of(contacts, w, c));
+    let lower = rigorous_lower(contacts, w, [n, c]);
+    // Native's own certified interval: the bound its dual point proves, and its s (not below
+    // that bound).
+    let native_interval = n.as_ref().ok().and_then(|d| {
+        let l = sfc_core::exact_lower_bound(contacts, w, d.dual.as_ref()?)?;
+        (!below(d.s, Some(l))).then_some((l, d.s))
+    });
+    if let Judged::Optimal(a) = jn
+        && below(a, lower)
+    {
+        return Comparison::Disagree(
+            Kind::Below,
+            format!(
+                "native s {a:e} below the rigorous lower bound {:e}",
+                lower.unwrap_or(f64::NAN)
+            ),
+        );
+    }
     match (&jn, &jc) {
+        (Judged::Optimal(_), Judged::Optimal(b)) if below(*b, lower) => {
+            Comparison::ClarabelWrong { refuted: false }
+        }
         (Judged::Optimal(a), Judged::Optimal(b)) => {
             if (a - b).abs() <= SOAK_TOL * a.abs().max(b.abs()) {
                 Comparison::Equal {
                     conditioned: false,
                     kappa: 1.0,
                 }
-            } else if native
-                .bounds()
-                .is_some_and(|(lower, upper)| *b < lower || *b > upper)
-            {
+            } else if native_interval.is_some_and(|(lo, up)| *b < lo || *b > up) {
                 Comparison::Certified
             } else {
                 Comparison::Disagree(
@@ -300,7 +348,7 @@ fn compare_exact(
         // Clarabel off, native certified: an optimum (verified, with its dual bound), or
         // "cannot be balanced" by a certificate the core accepts, with clarabel's forces at or
         // beyond the amplification limit that certificate proves.
-        (Judged::Optimal(_), _) if native.bounds().is_some() => {
+        (Judged::Optimal(_), _) if native_interval.is_some() => {
             Comparison::ClarabelWrong { refuted: false }
         }
         (Judged::Infeasible(u), other)
@@ -412,7 +460,11 @@ fn one_exact(seed: u64) -> SoakReport {
         }));
         report.count("socp", status(contacts, w, &n));
         report.count("socp-clarabel", status(contacts, w, &c));
-        let comparison = compare_exact(contacts, w, &n, &c, &native);
+        report.below +=
+            u64::from(matches!(&n, Ok(d) if below(d.s, rigorous_lower(contacts, w, [&n, &c]))));
+        report.clarabel_below +=
+            u64::from(matches!(&c, Ok(d) if below(d.s, rigorous_lower(contacts, w, [&n, &c]))));
+        let comparison = compare_exact(contacts, w, &n, &c);
         report.record(seed, &label, i, comparison);
     }
     report

@@ -4,6 +4,7 @@
 use crate::Progress;
 use crate::config::Config;
 use crate::methods::Method;
+use crate::q1;
 use crate::sets::Set;
 use crate::stats;
 use crate::timing::{Budget, measure};
@@ -69,11 +70,14 @@ pub struct Exact {
     pub infeasible: usize,
     /// Wrenches on which the SOCP failed (not infeasible, no answer).
     pub failures: usize,
+    /// The exact cones' Q1 of every instance ([`q1::Reference::of`]).
+    pub q1: Vec<q1::Reference>,
 }
 
-/// Solves every wrench of `set` with the SOCP, instances in parallel.
+/// Solves every wrench of `set` with the SOCP and brackets every grasp's exact Q1, instances in
+/// parallel.
 pub fn exact(set: &Set) -> Exact {
-    let per: Vec<(Vec<Option<f64>>, usize, usize)> = set
+    let per: Vec<(Vec<Option<f64>>, usize, usize, q1::Reference)> = set
         .instances
         .par_iter()
         .map(|inst| {
@@ -87,12 +91,13 @@ pub fn exact(set: &Set) -> Exact {
                     Answer::Unproven | Answer::Failed => fail += 1,
                 }
             }
-            (out, inf, fail)
+            (out, inf, fail, q1::Reference::of(&inst.contacts))
         })
         .collect();
     Exact {
         infeasible: per.iter().map(|p| p.1).sum(),
         failures: per.iter().map(|p| p.2).sum(),
+        q1: per.iter().map(|p| p.3).collect(),
         s: per.into_iter().map(|p| p.0).collect(),
     }
 }
@@ -118,6 +123,12 @@ pub struct SetSummary {
     pub exact_infeasible: usize,
     /// Wrenches on which the exact solver gave no certified answer.
     pub exact_failures: usize,
+    /// Grasps whose exact Q1 is bracketed (force closure with the exact cones).
+    pub q1_bracketed: usize,
+    /// Grasps the exact cones do not make force closure (Q1 = 0).
+    pub q1_not_closure: usize,
+    /// Grasps whose exact Q1 could not be computed.
+    pub q1_failures: usize,
 }
 
 impl SetSummary {
@@ -133,6 +144,21 @@ impl SetSummary {
             trajectory: set.instances.len() == 1 && set.instances[0].times.is_some(),
             exact_infeasible: exact.infeasible,
             exact_failures: exact.failures,
+            q1_bracketed: exact
+                .q1
+                .iter()
+                .filter(|r| matches!(r, q1::Reference::Bracket { .. }))
+                .count(),
+            q1_not_closure: exact
+                .q1
+                .iter()
+                .filter(|r| **r == q1::Reference::NotClosure)
+                .count(),
+            q1_failures: exact
+                .q1
+                .iter()
+                .filter(|r| **r == q1::Reference::Failed)
+                .count(),
         }
     }
 }
@@ -295,6 +321,19 @@ pub struct SweepRow {
     /// Wrenches where the bracket failed to hold the exact optimum, `s_lower <= s_exact <= s`,
     /// beyond [`VERIFY_TOL`] (relative): 0 is the law.
     pub bracket_violations: usize,
+    /// Ferrari and Canny's Q1 of the linearized cones against the exact cones' of the same
+    /// grasp, `1 - Q1_lin / Q1_exact` ([`q1`]): median over the set's grasps (polar rows only).
+    pub q1_error_median: Option<f64>,
+    /// 95th percentile.
+    pub q1_error_p95: Option<f64>,
+    /// Largest.
+    pub q1_error_max: Option<f64>,
+    /// Grasps behind the Q1 errors.
+    pub q1_samples: usize,
+    /// Grasps whose exact Q1 is known and whose linearized Q1 failed.
+    pub q1_failures: usize,
+    /// Median time of one linearized Q1 (ns), in-process, single-threaded, on the timed grasps.
+    pub q1_time_median_ns: Option<f64>,
 }
 
 /// What the accuracy pass of one cell found (polar, every wrench of the set).
@@ -309,6 +348,7 @@ struct Tally {
     solves: usize,
     failures: usize,
     unproven: usize,
+    q1: q1::Errors,
 }
 
 impl Tally {
@@ -354,6 +394,7 @@ fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRo
         })
         .collect();
     ml.sort_unstable();
+    let (q1_median, q1_p95, q1_max) = tally.q1.summary();
     SweepRow {
         scenario: set.scenario.clone(),
         model: set.model_label.to_string(),
@@ -387,13 +428,20 @@ fn row(set: &Set, cell: Option<&Cell>, method: Method, tally: &Tally) -> SweepRo
         gap_median: cell.and(stats::median(&tally.gaps)),
         gap_max: cell.and(stats::max(&tally.gaps)),
         bracket_violations: tally.bracket_violations,
+        q1_error_median: cell.and(q1_median),
+        q1_error_p95: cell.and(q1_p95),
+        q1_error_max: cell.and(q1_max),
+        q1_samples: tally.q1.values.len(),
+        q1_failures: tally.q1.failures,
+        q1_time_median_ns: None,
     }
 }
 
 /// The accuracy pass of one cell: the polar method (cold) on every wrench of the set.
 fn accuracy(set: &Set, exact: &Exact, cell: &Cell) -> Tally {
     let mut tally = Tally::default();
-    for (inst, ex) in set.instances.iter().zip(&exact.s) {
+    for ((inst, ex), reference) in set.instances.iter().zip(&exact.s).zip(&exact.q1) {
+        tally.q1.add(&inst.contacts, cell.lin, reference);
         let Ok(grasp) = Grasp::new(inst.contacts.clone(), cell.lin) else {
             tally.failures += inst.wrenches.len();
             tally.solves += inst.wrenches.len();
@@ -467,16 +515,27 @@ fn timed(
     (tally, samples)
 }
 
+/// The linearized Q1's time per call on the timed grasps of `set` ([`q1::time`]).
+fn q1_samples(set: &Set, lin: Linearization, config: &Config) -> Vec<f64> {
+    set.instances
+        .iter()
+        .zip(&set.timing)
+        .filter(|(_, idx)| !idx.is_empty())
+        .flat_map(|(inst, _)| q1::time(&inst.contacts, lin, &config.budget))
+        .collect()
+}
+
 /// The whole sweep: the SOCP reference of every set (parallel), the accuracy pass of every cell
 /// (parallel over cells), then the timings (one at a time). Rows in the order sets, cells,
-/// methods; with them, each set's summary.
+/// methods; with them, each set's summary and the Q1 stand-ins of the soft sets
+/// ([`q1::standins`]).
 pub fn run(
     config: &Config,
     sets: &[Set],
     methods: &[Method],
     progress: &dyn Progress,
-) -> (Vec<SweepRow>, Vec<SetSummary>) {
-    progress.stage("exact SOCP reference", sets.len() as u64);
+) -> (Vec<SweepRow>, Vec<SetSummary>, Vec<q1::StandinRow>) {
+    progress.stage("exact SOCP reference and exact Q1", sets.len() as u64);
     let exacts: Vec<Exact> = sets
         .iter()
         .map(|s| {
@@ -516,8 +575,10 @@ pub fn run(
             for &method in &linearized {
                 let (t, samples) = timed(set, &exacts[si], cell.lin, method, &config.budget);
                 let mut r = if method == Method::PolarCold {
-                    // Accuracy, iterations and Step 4 from every wrench of the set.
-                    row(set, Some(cell), method, tally)
+                    // Accuracy, iterations, Step 4 and Q1 from every wrench and grasp of the set.
+                    let mut r = row(set, Some(cell), method, tally);
+                    r.q1_time_median_ns = stats::median(&q1_samples(set, cell.lin, config));
+                    r
                 } else {
                     row(set, Some(cell), method, &t)
                 };
@@ -554,5 +615,6 @@ pub fn run(
         .zip(&exacts)
         .map(|(s, e)| SetSummary::of(s, e))
         .collect();
-    (rows, summaries)
+    let references: Vec<Vec<q1::Reference>> = exacts.into_iter().map(|e| e.q1).collect();
+    (rows, summaries, q1::standins(sets, &references))
 }

@@ -46,6 +46,7 @@ fn chosen<'a>(
     let recommended = recommend
         .iter()
         .filter(|r| r.scenario == set.scenario && r.model == set.model_label)
+        .filter(|r| r.judged_by == crate::recommend::Judge::Excess.name())
         .filter(|r| r.tolerance >= DRAWN_TOLERANCE && r.j.is_some())
         .min_by(|a, b| a.tolerance.total_cmp(&b.tolerance))
         .and_then(|rec| {

@@ -115,6 +115,62 @@ fn sweep_is_inscribed_refines_with_j_and_every_answer_verifies() {
     }
 }
 
+/// Q1 of the inscribed cones never exceeds the exact cones' (up to the exact bracket's width),
+/// falls with `J`, and the stand-ins (all inscribed in the soft-finger cone, the point cone the
+/// most) are judged on every grasp whose exact Q1 is known.
+#[test]
+fn q1_errors_are_inscribed_refine_with_j_and_judge_the_standins() {
+    let config = tiny();
+    let sets = sets::sets(&config);
+    let (rows, summaries, standins) = sweep::run(&config, &sets, &[Method::PolarCold], &Silent);
+    let tol = sfc_study::q1::TOL;
+    for r in rows.iter().filter(|r| r.method == "polar") {
+        assert_eq!(r.q1_failures, 0, "{r:?}");
+        let (Some(med), Some(max)) = (r.q1_error_median, r.q1_error_max) else {
+            panic!("no Q1 error: {r:?}");
+        };
+        assert!(med >= -tol && max <= 1.0, "{r:?}");
+        assert!(r.q1_time_median_ns.is_some_and(|t| t > 0.0), "{r:?}");
+    }
+    for r in rows.iter().filter(|r| r.method == "socp") {
+        assert!(r.q1_error_p95.is_none() && r.q1_samples == 0, "{r:?}");
+    }
+    for scenario in ["flask", "random"] {
+        for model in ["point", "soft-linear", "soft-elliptic"] {
+            let p95 = |j: usize| {
+                rows.iter()
+                    .find(|r| {
+                        r.scenario == scenario
+                            && r.model == model
+                            && r.method == "polar"
+                            && r.linearization == "paper"
+                            && r.j == Some(j)
+                            && r.k == Some(1)
+                    })
+                    .and_then(|r| r.q1_error_p95)
+            };
+            if let (Some(a), Some(b)) = (p95(3), p95(24)) {
+                assert!(a > 5.0 * b, "{scenario} {model}: J = 3 {a}, J = 24 {b}");
+            }
+        }
+    }
+    for set in &summaries {
+        let of_set: Vec<_> = standins
+            .iter()
+            .filter(|r| r.scenario == set.scenario && r.model == set.model)
+            .collect();
+        if set.model == "point" {
+            assert!(of_set.is_empty());
+            continue;
+        }
+        assert_eq!(of_set.len(), 3, "{set:?}");
+        for r in of_set {
+            assert_eq!(r.q1_samples + r.q1_failures, set.q1_bracketed, "{r:?}");
+            assert!(r.q1_error_median.is_some_and(|e| e >= -tol), "{r:?}");
+        }
+    }
+}
+
 #[test]
 fn flask_figure_matches_the_check_value_of_docs_equations() {
     let (rows, failures) = sfc_study::flask::run(&tiny());
@@ -168,7 +224,51 @@ fn row(j: usize, edges: usize, p95: f64, time: f64) -> SweepRow {
         gap_median: Some(p95),
         gap_max: Some(p95 * 3.0),
         bracket_violations: 0,
+        q1_error_median: None,
+        q1_error_p95: None,
+        q1_error_max: None,
+        q1_samples: 0,
+        q1_failures: 0,
+        q1_time_median_ns: None,
     }
+}
+
+/// A row whose Q1 errors are known: `q1` its p95, the Q1's time `q1_time`.
+fn row_q1(j: usize, p95: f64, q1: f64, q1_time: f64) -> SweepRow {
+    SweepRow {
+        q1_error_median: Some(q1 / 2.0),
+        q1_error_p95: Some(q1),
+        q1_error_max: Some(q1),
+        q1_samples: 5,
+        q1_time_median_ns: Some(q1_time),
+        ..row(j, j, p95, 100.0)
+    }
+}
+
+/// The recommendation judged by Q1 reads the Q1 column only, and comes after the excess's.
+#[test]
+fn recommendation_by_q1_is_the_fewest_edges_whose_q1_error_is_within_tolerance() {
+    let rows = vec![
+        row_q1(4, 0.5, 0.09, 10.0),
+        row_q1(8, 0.05, 0.2, 20.0),
+        row_q1(16, 0.009, 0.008, 40.0),
+        row_q1(24, 0.0005, 0.002, 60.0),
+        row_q1(32, 0.0004, 0.0009, 80.0),
+    ];
+    let rec = recommend(&rows);
+    assert_eq!(rec.len(), 6);
+    let by = |judge: &str| -> Vec<Option<usize>> {
+        rec.iter()
+            .filter(|r| r.judged_by == judge)
+            .map(|r| r.j)
+            .collect()
+    };
+    assert_eq!(by("excess"), vec![Some(8), Some(16), Some(24)]);
+    // J = 4 is within 10% on Q1 though not on the excess; 0.1% needs J = 32.
+    assert_eq!(by("q1"), vec![Some(4), Some(16), Some(32)]);
+    assert!(rec[..3].iter().all(|r| r.judged_by == "excess"));
+    assert_eq!(rec[3].q1_error_p95, Some(0.09));
+    assert_eq!(rec[3].q1_time_median_ns, Some(10.0));
 }
 
 #[test]

@@ -26,6 +26,12 @@ use super::block::{Corrector, First, Rows, Second, Third};
 use super::cone::dot6;
 use super::lsq::Factor;
 use super::{Blocks, End, FEAS_TOL, GAP_TOL, MAX_ITER, Metric, V6, certify, failed};
+
+/// How much tighter than [`GAP_TOL`] and [`FEAS_TOL`] the interior point stops: its forces are
+/// then balanced onto the original data and judged with their round-off bounded
+/// (`Native::accepted`), which must still find them within `GAP_TOL`. The last iterations
+/// converge superlinearly, so the margin costs about one.
+const STOP_MARGIN: f64 = 0.125;
 use sfc_core::DistributeError;
 
 /// How often a step is halved when its point rounds onto a cone's boundary.
@@ -132,7 +138,8 @@ pub(crate) fn iterate(
         }
         let rx: V6 = std::array::from_fn(|i| f.atz[i] - c[i]);
         // Whether the forces balance c to FEAS_TOL.
-        let feasible = norm(&metric.wrench(&rx)) <= FEAS_TOL * (goal.wrench + f.terms);
+        let feasible =
+            norm(&metric.wrench(&rx)) <= STOP_MARGIN * FEAS_TOL * (goal.wrench + f.terms);
         let x = *y;
         let cx = dot6(c, &x);
         let mu = f.sz / nu;
@@ -142,7 +149,8 @@ pub(crate) fn iterate(
         // objective bounds s from below. The largest load costs a pass, so it is measured only
         // when a certificate is in reach.
         let upper = f.ez;
-        if cx >= goal.limit || (feasible && upper - cx <= GAP_TOL * upper) {
+        let stop_gap = STOP_MARGIN * GAP_TOL * upper;
+        if cx >= goal.limit || (feasible && (upper - cx).abs() <= stop_gap) {
             let mut worst = f64::NEG_INFINITY;
             each_block!(blocks, b => worst = worst.max(b.load(&x)));
             let lower = cx / worst.max(1.0);
@@ -150,9 +158,10 @@ pub(crate) fn iterate(
             if lower >= goal.limit {
                 return (Ok(End::Infeasible(x.map(|v| v / worst.max(1.0)))), it);
             }
-            // Optimal: the forces z balance c to FEAS_TOL, and their s is within GAP_TOL of it.
-            if feasible && upper - lower <= GAP_TOL * upper {
-                return (Ok(End::Optimal { lower }), it);
+            // Optimal: the forces z balance c to FEAS_TOL, and their s is within GAP_TOL of the
+            // bound, on either side (an s below it is a residual that x weighs).
+            if feasible && (upper - lower).abs() <= stop_gap {
+                return (Ok(End::Optimal), it);
             }
         }
         if let Some(set) = crossover.as_deref_mut()
@@ -162,9 +171,9 @@ pub(crate) fn iterate(
         {
             crossed += 1;
             if let Some(answer) = cross(blocks, &x, c, set)
-                && let Some(lower) = certify(blocks, metric, goal, c, &answer)
+                && certify(blocks, metric, goal, c, &answer)
             {
-                return (Ok(End::Crossed { answer, lower }), it);
+                return (Ok(End::Crossed(answer)), it);
             }
             set.forget();
         }

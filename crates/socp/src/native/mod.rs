@@ -67,7 +67,9 @@
 //!   equilibrium residual is below [`FEAS_TOL`], and a `u` in the exact polar set (the point
 //!   `u`, scaled back by its largest load if it leaves the set by round-off) whose objective
 //!   `c^T u` is within [`GAP_TOL`] (relative) of `s = sum f_n`. Weak duality then puts the exact
-//!   least `s` between the two.
+//!   least `s` between the two. On the original data the forces are balanced onto the wrench and
+//!   put back into their cones, and `s` must not lie below the dual point's bound with its
+//!   round-off bounded (`Native::accepted`).
 //! - **infeasible**: a `u` in the exact polar set with `c^T u` at least
 //!   [`sfc_core::MAX_AMPLIFICATION`] times the wrench's size (`|D w_ext|`, moments over the
 //!   grasp's characteristic length): every balancing distribution needs at least that much
@@ -112,7 +114,7 @@ use block::Block;
 use cone::dot6;
 use sfc_core::{
     Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, MAX_AMPLIFICATION,
-    Model, StartChoice, Wrench,
+    Model, StartChoice, Vec3, Wrench,
 };
 
 /// A 6-vector: a scaled wrench or a point of `u`-space.
@@ -123,6 +125,14 @@ const WARM_THETA: f64 = 0.9;
 
 /// The relative duality gap at which a solve stops: `s - c^T u <= GAP_TOL * s`.
 pub const GAP_TOL: f64 = 1e-9;
+
+/// The most normal force (relative to `s`) that putting an answer's forces back into their
+/// cones may add (`Native::accepted`): such an answer is never below the optimum, and above it by
+/// at most `GAP_TOL` plus what was added.
+pub const PROJECTED_TOL: f64 = 8.0 * GAP_TOL;
+
+/// Rounds of putting an answer's forces into their cones and balancing them again.
+const PROJECTIONS: usize = 3;
 
 /// The equilibrium residual of the forces at which a solve may stop, relative to the terms it
 /// sums: `|D (sum_i G_i f_i + w_ext)| <= FEAS_TOL (|D w_ext| + sum_blocks |D G f_block|)`, moment
@@ -384,14 +394,16 @@ impl Metric {
 /// The certificates of an optimum (the ones the interior point stops on) for an answer of the
 /// active-set path, checked on the blocks' rows: its forces balance `c` to [`FEAS_TOL`] (they
 /// lie in the exact cones by construction), and its `y`, scaled into the exact polar set by its
-/// largest load, bounds their `s` from below within [`GAP_TOL`]. Returns that bound.
+/// largest load, bounds the optimum from below within [`GAP_TOL`] of their `s`, on either side
+/// (forces whose `s` lies below the bound do not quite balance `c`: a residual that `y` weighs
+/// makes up the difference). [`Native::accepted`] then checks the answer on the original data.
 fn certify(
     blocks: &Blocks,
     metric: &Metric,
     goal: &ipm::Goal,
     c: &V6,
     answer: &active::Answer,
-) -> Option<f64> {
+) -> bool {
     let mut atz = [0.0; 6];
     let mut terms = 0.0;
     let mut worst = f64::NEG_INFINITY;
@@ -406,20 +418,18 @@ fn certify(
     let r = metric.wrench(&rx);
     let feasible = dot6(&r, &r).sqrt() <= FEAS_TOL * (goal.wrench + terms);
     let lower = dot6(c, &answer.y) / worst.max(1.0);
-    (feasible && upper > 0.0 && upper - lower <= GAP_TOL * upper && lower < goal.limit)
-        .then_some(lower)
+    feasible && upper > 0.0 && (upper - lower).abs() <= GAP_TOL * upper && lower < goal.limit
 }
 
 /// How a solve of the normalized problem ended.
 enum End {
-    /// `y`, `z` are optimal to the tolerances; `lower` is the certified bound `c^T y / max(1,
-    /// load)` (normalized units).
-    Optimal { lower: f64 },
+    /// `y`, `z` are optimal to the tolerances ([`certify`]'s).
+    Optimal,
     /// `y` (the iteration's coordinates) lies in the exact polar set with an objective at the
     /// amplification limit.
     Infeasible(V6),
-    /// The active set read off an iterate gave a certified optimum (`lower` as for `Optimal`).
-    Crossed { answer: active::Answer, lower: f64 },
+    /// The active set read off an iterate gave an optimum that [`certify`] accepts.
+    Crossed(active::Answer),
 }
 
 /// Which way the last optimal solve found its answer (see the module's doc).
@@ -466,19 +476,57 @@ pub struct Native {
     path: Option<Path>,
 }
 
+/// Contacts that agree to this (positions relative to the characteristic length, frames and
+/// friction coefficients relative) are one contact twice.
+pub const SNAP: f64 = 1e-10;
+
+/// `contacts` with every contact that repeats an earlier one to [`SNAP`] replaced by that one.
+/// Two copies a hair apart (1e-12 of the grasp's size) give the stacked rows a singular value
+/// of that size, which the metric ([`Metric`]) would blow up to 1 and with it the round-off of
+/// every row; exact copies give a zero singular value, which it drops. The forces found balance
+/// the snapped grasp; [`Native::accepted`] balances them onto the original one and checks them
+/// there.
+fn snapped(contacts: &[Contact], length: f64) -> Vec<Contact> {
+    let close = |a: &Vec3, b: &Vec3, scale: f64| (a - b).norm() <= SNAP * scale;
+    let same_model = |a: &Model, b: &Model| {
+        let near = |x: f64, y: f64| (x - y).abs() <= SNAP * x.abs().max(y.abs());
+        match (*a, *b) {
+            (Model::Frictionless, Model::Frictionless) => true,
+            (Model::Point { mu: x }, Model::Point { mu: y }) => near(x, y),
+            (Model::SoftLinear { mu: x, mu_s: p }, Model::SoftLinear { mu: y, mu_s: q })
+            | (Model::SoftElliptic { mu: x, mu_s: p }, Model::SoftElliptic { mu: y, mu_s: q }) => {
+                near(x, y) && near(p, q)
+            }
+            _ => false,
+        }
+    };
+    let mut out: Vec<Contact> = Vec::with_capacity(contacts.len());
+    for c in contacts {
+        let twin = out.iter().find(|d| {
+            close(c.position(), d.position(), length)
+                && close(c.normal(), d.normal(), 1.0)
+                && close(c.o(), d.o(), 1.0)
+                && same_model(c.model(), d.model())
+        });
+        out.push(twin.cloned().unwrap_or_else(|| c.clone()));
+    }
+    out
+}
+
 fn scaled_column(g: &nalgebra::Matrix6x4<f64>, k: usize, d: &V6, factor: f64) -> V6 {
     std::array::from_fn(|r| g[(r, k)] * d[r] * factor)
 }
 
 impl Native {
-    /// The method for a grasp of `contacts`: the blocks and their rows, once.
+    /// The method for a grasp of `contacts`: the blocks and their rows, once. A contact that
+    /// repeats an earlier one to [`SNAP`] ([`snapped`]) gets that one's rows.
     pub fn new(contacts: Vec<Contact>) -> Self {
         let length = sfc_core::characteristic_length(&contacts);
         let inv = 1.0 / length;
         let scale = [1.0, 1.0, 1.0, inv, inv, inv];
         let mut blocks = Blocks::default();
         let mut layout = Vec::with_capacity(contacts.len());
-        for c in &contacts {
+        for c in &snapped(&contacts, length) {
             let g = c.grasp_matrix();
             let col = |k: usize, f: f64| scaled_column(&g, k, &scale, f);
             layout.push(match *c.model() {
@@ -578,10 +626,12 @@ impl Native {
         &self.contacts
     }
 
-    /// The certified bounds `(lower, s)` of the last optimal solve: a point of the exact polar
-    /// set with objective `lower` proves `s_exact >= lower` (weak duality); the forces returned,
-    /// in the exact cones and balancing the wrench to [`FEAS_TOL`], have `s`. `s - lower <=
-    /// GAP_TOL s`.
+    /// The certified bounds `(lower, s)` of the last optimal solve: the answer's dual point,
+    /// with its round-off bounded ([`sfc_core::exact_lower_bound`]), proves `s_exact >= lower`
+    /// (weak duality); the forces returned, in the exact cones and balancing the wrench, have
+    /// `s`, which is never below `lower` by more than `GAP_TOL s`. On a well-conditioned grasp
+    /// `s - lower` is at most about `GAP_TOL s`; where the dual point's loads carry a large
+    /// round-off the rigorous `lower` lies further below.
     pub fn bounds(&self) -> Option<(f64, f64)> {
         self.bounds
     }
@@ -696,7 +746,7 @@ impl Native {
         let mut y = [0.0; 6];
         match ipm::iterate(&mut blocks, &mut y, c, &self.metric, &reach, None, None).0 {
             Ok(End::Infeasible(y)) => Some(Ok(y)),
-            Ok(End::Optimal { .. }) => Some(Err(dot6(c, &y) / goal.limit)),
+            Ok(End::Optimal) => Some(Err(dot6(c, &y) / goal.limit)),
             _ => None,
         }
     }
@@ -707,22 +757,20 @@ impl Native {
     }
 
     /// The main path: the optimum from its active set (see [`active`]), accepted only through the
-    /// certificates the interior-point method stops on: the forces (in the exact cones by
-    /// construction) balance `c` to [`FEAS_TOL`], and `y`, scaled into the exact polar set,
-    /// bounds their `s` from below within [`GAP_TOL`]. Returns that bound and the counters
+    /// certificates the interior-point method stops on ([`certify`]). Returns the counters
     /// (Newton steps as iterations, the LP's pivots), or `None` for the interior-point method.
-    fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<(f64, Counters)> {
+    fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Counters> {
         let set = self.active.as_mut()?;
         let warm = self.active_start.warm(self.warm && set.has_last());
         let answer = set.solve(c, warm)?;
-        let found = self.accept(&answer, c, goal)?;
+        let counters = self.accept(&answer, c, goal)?;
         if answer.lp
             && let Some(set) = self.active.as_mut()
         {
             set.seed_won();
         }
         self.active_start.record(warm && !answer.lp, answer.work());
-        Some(found)
+        Some(counters)
     }
 
     /// The interior point on a working set of blocks (for grasps of [`WORKING_MIN`] blocks or
@@ -732,7 +780,7 @@ impl Native {
     /// accepted on the same certificates; a working set whose polar set reaches the
     /// amplification limit inside the whole polar set certifies "cannot be balanced" (returned
     /// as `Err(y)`). `None` if it ends otherwise (the whole interior point then runs).
-    fn by_working_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Result<(f64, Counters), V6>> {
+    fn by_working_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Result<Counters, V6>> {
         let m = self.blocks.len();
         if m < WORKING_MIN {
             return None;
@@ -753,7 +801,7 @@ impl Native {
             let (end, it) = ipm::iterate(&mut sub, &mut y, c, &self.metric, goal, None, None);
             iterations += it;
             let (point, optimal) = match end {
-                Ok(End::Optimal { .. }) => (y, true),
+                Ok(End::Optimal) => (y, true),
                 Ok(End::Infeasible(u)) => (u, false),
                 _ => return None,
             };
@@ -783,9 +831,9 @@ impl Native {
                     pivots: 0,
                     lp: true,
                 };
-                let (lower, mut counters) = self.accept(&answer, c, goal)?;
+                let mut counters = self.accept(&answer, c, goal)?;
                 counters.iterations = u64::from(iterations);
-                return Some(Ok((lower, counters)));
+                return Some(Ok(counters));
             }
             over.sort_by(|&a, &b| loads[b].total_cmp(&loads[a]));
             for &b in over.iter().take(WORKING_GROW.max(size / 2)) {
@@ -796,37 +844,61 @@ impl Native {
         None
     }
 
+    /// The interior point on every block: warm from the last optimum where that has been the
+    /// cheaper start ([`StartChoice`]), retried cold if a warm start ends without a certificate
+    /// (a start near the boundary of a degenerate grasp's cones can leave no room to converge).
+    /// Returns how it ended and the iterations of the last run.
+    fn interior_point(&mut self, c: &V6, goal: &ipm::Goal) -> (Result<End, DistributeError>, u32) {
+        let warm = self.choose_warm().then_some(WARM_THETA);
+        self.warm_ready = false;
+        let run = |me: &mut Self, warm: Option<f64>| {
+            ipm::iterate(
+                &mut me.blocks,
+                &mut me.y,
+                c,
+                &me.metric,
+                goal,
+                warm,
+                me.active.as_mut(),
+            )
+        };
+        let (mut end, mut iterations) = run(self, warm);
+        let mut started_warm = warm.is_some();
+        if started_warm && end.is_err() {
+            started_warm = false;
+            (end, iterations) = run(self, None);
+        }
+        if matches!(end, Ok(End::Optimal)) {
+            self.warm_ready = true;
+            self.start.record(started_warm, f64::from(iterations));
+        }
+        (end, iterations)
+    }
+
     /// The fallback's last resort: when the interior point ends without a certificate (an
     /// iterate rounding onto a cone's boundary near the optimum, or no convergence), the active
     /// set read off its last iterate (see [`active::ActiveSet::solve_from`]), checked alike.
-    fn by_last_iterate(&mut self, c: &V6, goal: &ipm::Goal) -> Option<(f64, Counters)> {
+    fn by_last_iterate(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Counters> {
         let answer = ipm::cross(&self.blocks, &self.y, c, self.active.as_mut()?)?;
         self.accept(&answer, c, goal)
     }
 
-    /// An answer of the active-set path, if it holds the certificates of an optimum; its blocks'
-    /// multipliers are then the method's state (the next warm start's).
-    fn accept(
-        &mut self,
-        answer: &active::Answer,
-        c: &V6,
-        goal: &ipm::Goal,
-    ) -> Option<(f64, Counters)> {
-        let Some(lower) = certify(&self.blocks, &self.metric, goal, c, answer) else {
+    /// An answer of the active-set path, if it holds the certificates of an optimum
+    /// ([`certify`]); its blocks' multipliers are then the method's state (the next warm
+    /// start's, and what [`Native::accepted`] reads).
+    fn accept(&mut self, answer: &active::Answer, c: &V6, goal: &ipm::Goal) -> Option<Counters> {
+        if !certify(&self.blocks, &self.metric, goal, c, answer) {
             if let Some(set) = self.active.as_mut() {
                 set.forget();
             }
             return None;
-        };
+        }
         self.take(answer);
-        Some((
-            lower,
-            Counters {
-                iterations: u64::from(answer.steps),
-                pivots: answer.pivots,
-                ..Counters::default()
-            },
-        ))
+        Some(Counters {
+            iterations: u64::from(answer.steps),
+            pivots: answer.pivots,
+            ..Counters::default()
+        })
     }
 
     /// Makes a certified answer of the active-set path the method's state (the next warm
@@ -841,26 +913,121 @@ impl Native {
         self.warm_ready = true;
     }
 
-    fn interior_optimum(&mut self, lower: f64, scale: f64, counters: Counters) -> Distribution {
-        self.path = Some(Path::InteriorPoint);
-        self.optimum(lower, scale, counters)
-    }
-
-    /// The distribution of an optimal solve of the normalized problem (forces `scale` times the
-    /// blocks' multipliers), its certified bounds kept.
-    fn optimum(&mut self, lower: f64, scale: f64, counters: Counters) -> Distribution {
-        let forces: Vec<ContactForce> = self
+    /// The answer of an optimal solve of the normalized problem (the blocks' multipliers and
+    /// `y`), accepted only on its certificate checked on the original data. Its forces (`scale`
+    /// times the multipliers) are balanced onto `w_ext` on the original contacts
+    /// ([`sfc_core::Balance`]: an interior point stops with its residual small against the
+    /// forces, and where they dwarf the wrench it is brought to round-off of the wrench too);
+    /// `y` in the wrench's dual units is the evidence, and the lower bound it proves with its
+    /// round-off bounded ([`sfc_core::exact_lower_bound`]) must lie within [`GAP_TOL`] of their
+    /// `s` on either side. Forces that leave their cone a little at a contact of large slack
+    /// could lower `s` below the optimum by the violation times the dual load, so they are first
+    /// put back into their cones, and what violation remains is weighed at its dual load
+    /// ([`Native::loads_and_violation`]). An answer that fails is refused, and the method's next
+    /// way is tried.
+    fn accepted(
+        &mut self,
+        w_ext: &Wrench,
+        scale: f64,
+        counters: Counters,
+        path: Path,
+    ) -> Option<Distribution> {
+        let mut forces: Vec<ContactForce> = self
             .forces()
             .into_iter()
             .map(|f| f.map(|v| v * scale))
             .collect();
-        let s = forces.iter().map(|f| f[0]).sum();
-        self.bounds = Some((lower * scale, s));
-        Distribution {
-            s,
-            forces,
-            counters,
+        self.balance.apply(w_ext, &mut forces);
+        // Into the cones: a force that the balancing left short of its cone gets the normal
+        // force it lacks, in place of a pull that a large dual load would turn into a visible
+        // loss of `s`; the residual that leaves is balanced again, for a few rounds (what the
+        // last moves out of the cones is weighed below).
+        let mut added = 0.0;
+        for _ in 0..PROJECTIONS {
+            let mut lacked = 0.0;
+            for (c, f) in self.contacts.iter().zip(&mut forces) {
+                let lack = -c.model().cone_margin(f);
+                if lack > 0.0 {
+                    f[0] += lack;
+                    lacked += lack;
+                }
+            }
+            if lacked == 0.0 {
+                break;
+            }
+            added += lacked;
+            self.balance.apply(w_ext, &mut forces);
         }
+        let s: f64 = forces.iter().map(|f| f[0]).sum();
+        let dual = self.original_units(&self.y);
+        let (worst, weight) = self.loads_and_violation(&forces, &dual);
+        let upper = s + weight;
+        // The bound as the solve sees it (a load above 1 by no more than its round-off counted
+        // as 1), and the rigorous one (every load's round-off charged).
+        let nominal = -w_ext.dot(&dual) / worst;
+        let lower = sfc_core::exact_lower_bound(&self.contacts, w_ext, &dual);
+        // Never below the rigorous bound; above the solve's own bound by at most GAP_TOL, and
+        // by the normal force put back into the cones, itself at most PROJECTED_TOL of s.
+        match lower {
+            Some(lower)
+                if upper.is_finite()
+                    && s - lower >= -GAP_TOL * s
+                    && added <= PROJECTED_TOL * s
+                    && upper - nominal <= GAP_TOL * upper + added =>
+            {
+                self.bounds = Some((lower, s));
+                self.path = Some(path);
+                Some(Distribution {
+                    s,
+                    forces,
+                    counters,
+                    dual: Some(dual),
+                })
+            }
+            _ => {
+                self.warm_ready = false;
+                if let Some(set) = self.active.as_mut() {
+                    set.forget();
+                }
+                None
+            }
+        }
+    }
+
+    /// The largest load at `dual` less its round-off (at least 1), and how much below the optimum forces that
+    /// balance the wrench may lie for leaving their cones: `sum_i v_i (1 - g_n,i)`, `v_i` the
+    /// normal force contact `i` lacks for its cone (`-cone_margin`, where positive) and
+    /// `1 - g_n,i >= 0` its normal slack at `u`, `dual` scaled into the exact polar set
+    /// (`g = G_i^T u`). With `f_i = p_i - v_i e_n`, `p_i` in the cone, weak duality at a dual
+    /// optimum `u*` gives `s(f) - s* = sum_i f_i^T (e_n - G_i^T u*) >= -sum_i v_i (1 -
+    /// g_n,i(u*))`; the solve's `u` stands in for `u*`, whose objective it matches to
+    /// [`GAP_TOL`]. A contact of large slack (a dual load of -8000 at an idle finger) turns a
+    /// violation of round-off size into a visible loss.
+    fn loads_and_violation(&self, forces: &[ContactForce], dual: &Wrench) -> (f64, f64) {
+        let d: [f64; 6] = std::array::from_fn(|i| dual[i]);
+        let worst = self
+            .contacts
+            .iter()
+            .map(|c| {
+                let (load, err) = sfc_core::load_with_roundoff(c, dual);
+                load - err
+            })
+            .fold(1.0_f64, f64::max);
+        let u = d.map(|v| v / worst);
+        let weight = self
+            .contacts
+            .iter()
+            .zip(forces)
+            .map(|(c, f)| {
+                let lack = -c.model().cone_margin(f);
+                if lack > 0.0 {
+                    lack * (1.0 - c.dual(&u)[0]).max(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .sum();
+        (worst, weight)
     }
 
     /// The forces `z` of each contact, in its `{n, o, t}` frame, for the normalized problem.
@@ -905,40 +1072,101 @@ impl Distributor for Native {
         "socp"
     }
 
+    /// The cascade of the module's doc, each way's answer accepted only on its certificates: the
+    /// active set (from the last optimum's, or the LP's); for many contacts the interior point
+    /// on a working set; the interior point on every block, whose optimum, or the active set
+    /// read off its iterate at a crossover gap, is accepted; failing those, the active set read
+    /// off its last iterate; then the proof that no forces balance the wrench (the interior
+    /// point's point at the limit, the circumscribed cones' ray, the bounded problem).
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
-        let mut answer = self.decide(w_ext);
-        if let Ok(d) = &mut answer {
-            // An interior point stops with its residual small against the forces; where they
-            // dwarf the wrench, the residual is brought to round-off of the wrench as well.
-            self.balance.apply(w_ext, &mut d.forces);
-            d.s = d.forces.iter().map(|f| f[0]).sum();
-        }
-        answer
-    }
-}
-
-impl Native {
-    /// The solve of [`Distributor::distribute`], before its forces are balanced.
-    fn decide(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(DistributeError::NonFiniteWrench);
         }
         self.bounds = None;
         self.path = None;
-        let m = self.contacts.len();
+        let (c, scale, goal) = match self.normalized(w_ext) {
+            Ok(Normalized::Problem { c, scale, goal }) => (c, scale, goal),
+            Ok(Normalized::Zero) => {
+                self.bounds = Some((0.0, 0.0));
+                return Ok(Distribution {
+                    s: 0.0,
+                    forces: vec![[0.0; 4]; self.contacts.len()],
+                    counters: Counters::default(),
+                    dual: Some(Wrench::zeros()),
+                });
+            }
+            Err(e) => return Err(e),
+        };
+        if let Some(k) = self.by_active_set(&c, &goal)
+            && let Some(d) = self.accepted(w_ext, scale, k, Path::ActiveSet)
+        {
+            return Ok(d);
+        }
+        match self.by_working_set(&c, &goal) {
+            Some(Ok(k)) => {
+                if let Some(d) = self.accepted(w_ext, scale, k, Path::WorkingSet) {
+                    return Ok(d);
+                }
+            }
+            Some(Err(y)) => return Err(self.infeasible(w_ext, &y, &c, &goal)),
+            None => {}
+        }
+        let (end, iterations) = self.interior_point(&c, &goal);
+        let mut counters = Counters {
+            iterations: u64::from(iterations),
+            ..Counters::default()
+        };
+        let failure = match end {
+            Ok(End::Optimal) => match self.accepted(w_ext, scale, counters, Path::InteriorPoint) {
+                Some(d) => return Ok(d),
+                None => failed("the interior point's optimum fails its check on the data"),
+            },
+            Ok(End::Crossed(answer)) => {
+                self.take(&answer);
+                counters.iterations += u64::from(answer.steps);
+                match self.accepted(w_ext, scale, counters, Path::ActiveSet) {
+                    Some(d) => return Ok(d),
+                    None => failed("the crossover's optimum fails its check on the data"),
+                }
+            }
+            Ok(End::Infeasible(y)) => return Err(self.infeasible(w_ext, &y, &c, &goal)),
+            Err(e) => e,
+        };
+        // No certified optimum: the active set read off the last iterate, or, for a wrench that
+        // cannot be balanced whose iterate drifted out before the limit, the bounded problem.
+        if let Some(mut k) = self.by_last_iterate(&c, &goal) {
+            k.iterations += u64::from(iterations);
+            if let Some(d) = self.accepted(w_ext, scale, k, Path::ActiveSet) {
+                return Ok(d);
+            }
+        }
+        if let Some(certificate) = self.prove(w_ext, None, &c, &goal) {
+            return Err(DistributeError::Infeasible { certificate });
+        }
+        Err(failure)
+    }
+}
+
+/// A wrench as the iteration sees it ([`Native::normalized`]).
+enum Normalized {
+    /// The zero wrench: no forces at all.
+    Zero,
+    /// The objective `c` (the iteration's coordinates, `|c| = 1`; the least `s` is `scale`
+    /// times the normalized one) and what the solve aims at.
+    Problem { c: V6, scale: f64, goal: ipm::Goal },
+}
+
+impl Native {
+    /// The wrench's objective in the iteration's coordinates. The part of `-D w_ext` outside the
+    /// rows' span no forces make: a certificate if it is large enough for one (`u` along it, far
+    /// out, has loads of round-off size), else round-off of the wrench itself if it is within
+    /// the equilibrium tolerance, else no answer ([`DistributeError::Unproven`]).
+    fn normalized(&self, w_ext: &Wrench) -> Result<Normalized, DistributeError> {
         let dc: V6 = std::array::from_fn(|i| -w_ext[i] * self.scale[i]);
         let size = dot6(&dc, &dc).sqrt();
         if size == 0.0 {
-            self.bounds = Some((0.0, 0.0));
-            return Ok(Distribution {
-                s: 0.0,
-                forces: vec![[0.0; 4]; m],
-                counters: Counters::default(),
-            });
+            return Ok(Normalized::Zero);
         }
-        // The part of c outside the rows' span: no forces make it. A certificate if it is large
-        // enough for one (u along it, far out, has loads of round-off size), else round-off of
-        // the wrench itself if it is within the equilibrium tolerance, else no answer.
         let (ct, outside) = self.metric.objective(&dc);
         let out = dot6(&outside, &outside).sqrt();
         if out > 0.0 {
@@ -947,96 +1175,22 @@ impl Native {
                 return Err(DistributeError::Infeasible { certificate });
             }
             if out > FEAS_TOL * size {
-                // No forces make that component, but no certificate of it holds: the verdict
-                // "cannot be balanced" is not proven.
                 return Err(DistributeError::Unproven {
                     method: "socp".to_string(),
                 });
             }
         }
-        // The iteration's objective, normalized: s = scale * (its s).
         let scale = dot6(&ct, &ct).sqrt();
         if scale == 0.0 {
             return Err(failed("the wrench has no component the grasp can act on"));
         }
-        let c = ct.map(|v| v / scale);
-        let goal = ipm::Goal {
-            limit: MAX_AMPLIFICATION * size / scale,
-            wrench: size / scale,
-        };
-        if let Some((lower, counters)) = self.by_active_set(&c, &goal) {
-            self.path = Some(Path::ActiveSet);
-            return Ok(self.optimum(lower, scale, counters));
-        }
-        match self.by_working_set(&c, &goal) {
-            Some(Ok((lower, counters))) => {
-                self.path = Some(Path::WorkingSet);
-                return Ok(self.optimum(lower, scale, counters));
-            }
-            Some(Err(y)) => return Err(self.infeasible(w_ext, &y, &c, &goal)),
-            None => {}
-        }
-        let mut warm = self.choose_warm().then_some(WARM_THETA);
-        self.warm_ready = false;
-        let (mut end, mut iterations) = ipm::iterate(
-            &mut self.blocks,
-            &mut self.y,
-            &c,
-            &self.metric,
-            &goal,
-            warm,
-            self.active.as_mut(),
-        );
-        // A warm start that ends without a certificate is retried cold (a start near the
-        // boundary of a degenerate grasp's cones can leave no room to converge).
-        if warm.is_some() && end.is_err() {
-            warm = None;
-            (end, iterations) = ipm::iterate(
-                &mut self.blocks,
-                &mut self.y,
-                &c,
-                &self.metric,
-                &goal,
-                None,
-                self.active.as_mut(),
-            );
-        }
-        if end.is_err() {
-            // No certificate: the active set read off the last iterate, or, for a wrench that
-            // cannot be balanced whose iterate drifted out before the limit, the bounded problem.
-            if let Some((lower, mut counters)) = self.by_last_iterate(&c, &goal) {
-                counters.iterations += u64::from(iterations);
-                self.path = Some(Path::ActiveSet);
-                return Ok(self.optimum(lower, scale, counters));
-            }
-            if let Some(certificate) = self.prove(w_ext, None, &c, &goal) {
-                return Err(DistributeError::Infeasible { certificate });
-            }
-        }
-        self.warm_ready = matches!(end, Ok(End::Optimal { .. }));
-        if self.warm_ready {
-            self.start.record(warm.is_some(), f64::from(iterations));
-        }
-        let end = end?;
-        match end {
-            End::Optimal { lower } => Ok(self.interior_optimum(
-                lower,
-                scale,
-                Counters {
-                    iterations: u64::from(iterations),
-                    ..Counters::default()
-                },
-            )),
-            End::Crossed { answer, lower } => {
-                self.take(&answer);
-                self.path = Some(Path::ActiveSet);
-                let counters = Counters {
-                    iterations: u64::from(iterations + answer.steps),
-                    ..Counters::default()
-                };
-                Ok(self.optimum(lower, scale, counters))
-            }
-            End::Infeasible(y) => Err(self.infeasible(w_ext, &y, &c, &goal)),
-        }
+        Ok(Normalized::Problem {
+            c: ct.map(|v| v / scale),
+            scale,
+            goal: ipm::Goal {
+                limit: MAX_AMPLIFICATION * size / scale,
+                wrench: size / scale,
+            },
+        })
     }
 }
