@@ -47,9 +47,9 @@ pub enum Margin {
         /// A factor at which it is.
         upper: f64,
     },
-    /// Force closure down to [`MIN_FACTOR`]: the scaled coefficients are not needed (0).
+    /// Force closure down to `MIN_FACTOR` (1e-6): the scaled coefficients are not needed (0).
     None,
-    /// Not force closure at any factor up to [`MAX_FACTOR`] (no friction suffices).
+    /// Not force closure at any factor up to `MAX_FACTOR` (1e9) (no friction suffices).
     Unreachable,
 }
 

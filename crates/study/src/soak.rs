@@ -64,7 +64,7 @@ impl StatusCounts {
 }
 
 /// What the soak found: the comparisons of the two methods, wrench by wrench, and each method's
-/// statuses. Built by [`SoakReport::record`] and [`SoakReport::merge`].
+/// statuses. Built one case at a time, the parts of parallel runs merged.
 #[derive(Debug, Clone, Default)]
 pub struct SoakReport {
     /// Cases (grasps) run.

@@ -281,6 +281,9 @@ pub struct PolarLp {
     fallbacks: u64,
     /// Whether the last cold [`PolarLp::primal`] ended phase 1 with the artificials carrying `c`.
     phase1_infeasible: bool,
+    /// The direction of the ray that proved the last solve [`Outcome::Unbounded`], where the
+    /// active-set walk found it ([`PolarLp::ray`]).
+    ray: Option<V6>,
     /// Vertices of `Q*` computed once per grasp ([`PolarLp::prepare_starts`]); a cold solve
     /// starts at the one with the best objective.
     starts: Vec<Start>,
@@ -343,6 +346,7 @@ impl PolarLp {
             passes: 0,
             work: 0,
             fallbacks: 0,
+            ray: None,
             phase1_infeasible: false,
             starts: Vec::new(),
         })
@@ -487,6 +491,15 @@ impl PolarLp {
         &self.u
     }
 
+    /// After a solve that ended [`Outcome::Unbounded`] in the active-set walk: the direction `d`
+    /// (scaled coordinates) along which the walk found no blocking column, so that `u + t d`
+    /// stays in `Q*` for every `t >= 0` (to the ratio test's pivot threshold per unit of `t`)
+    /// while the objective grows as `t c^T d`. `None` after any other end, and where the primal
+    /// simplex decided.
+    pub fn ray(&self) -> Option<&V6> {
+        self.ray.as_ref()
+    }
+
     /// A scaled column.
     pub fn column(&self, j: usize) -> V6 {
         std::array::from_fn(|r| self.rows[r][j])
@@ -499,6 +512,7 @@ impl PolarLp {
         self.pivots = 0;
         self.passes = 0;
         self.work = 0;
+        self.ray = None;
         if self.k == 0 && cnorm > 0.0 && !self.starts.is_empty() {
             self.load_start(&c);
         }
@@ -540,6 +554,7 @@ impl PolarLp {
             let dnorm = norm(&d);
             if dnorm > self.settings.direction_tol * cnorm && self.k < 6 {
                 let Some((j, slack, a)) = self.ratio_test(&d, dnorm, bland) else {
+                    self.ray = Some(d);
                     return Ok(Outcome::Unbounded);
                 };
                 let t = slack.max(0.0) / a;
@@ -656,6 +671,7 @@ impl PolarLp {
         let d: V6 = self.binv[p].map(|x| -x);
         let dnorm = norm(&d);
         let Some((j, slack, a)) = self.ratio_test(&d, dnorm, bland) else {
+            self.ray = Some(d);
             return Ok(VertexStep::Unbounded);
         };
         let t = slack.max(0.0) / a;
@@ -901,6 +917,23 @@ mod tests {
             lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
             Ok(Outcome::Optimal)
         );
+    }
+
+    #[test]
+    fn an_unbounded_solve_gives_its_ray_which_stays_feasible_and_climbs() {
+        let cols: Vec<V6> = (0..6).map(|i| axis(i, 1.0)).collect();
+        let mut lp = PolarLp::new(&cols, 1.0, Settings::default()).expect("valid");
+        let c = [1.0, 0.0, 0.0, 0.0, 0.0, -1.0];
+        assert_eq!(lp.solve(&c), Ok(Outcome::Unbounded));
+        let d = *lp.ray().expect("the walk's ray");
+        let u = *lp.u();
+        assert!(dot(&c, &d) > 0.0);
+        for t in [1.0, 1e3, 1e9] {
+            let x: V6 = std::array::from_fn(|i| u[i] + t * d[i]);
+            assert!(cols.iter().all(|w| dot(w, &x) <= 1.0 + 1e-12), "t = {t}");
+        }
+        assert_eq!(lp.solve(&[1.0; 6]), Ok(Outcome::Optimal));
+        assert!(lp.ray().is_none());
     }
 
     #[test]

@@ -265,13 +265,14 @@ impl Seed {
         Some(Seed { lp, columns })
     }
 
-    /// The guess read off the LP's optimum for `c` (cold: from the LP's start vertices), and
-    /// the LP's pivots; `None` if the LP has no optimum.
-    fn guess(&mut self, faces: &[Face], c: &V6) -> Option<(Guess, u64)> {
+    /// What the LP says for `c` (cold: from the LP's start vertices): the guess read off its
+    /// optimum, or where it is unbounded, the point of its ray whose objective is `reach`.
+    fn guess(&mut self, faces: &[Face], c: &V6, reach: f64) -> Seeded {
         self.lp.reset();
         match self.lp.solve(c) {
             Ok(Outcome::Optimal) => {}
-            _ => return None,
+            Ok(Outcome::Unbounded) => return self.ray_point(c, reach),
+            Err(_) => return Seeded::Nothing,
         }
         let m = faces.len();
         let mut count = vec![0usize; m];
@@ -302,8 +303,45 @@ impl Seed {
             y: *self.lp.u(),
             z,
         };
-        Some((guess, self.lp.pivots()))
+        Seeded::Guess(guess, self.lp.pivots())
     }
+
+    /// The point `u + t d` of the LP's ray (its walk's point `u` and direction `d`, in the LP's
+    /// scaled coordinates, taken back to `y`) at which the objective reaches `reach`.
+    fn ray_point(&self, c: &V6, reach: f64) -> Seeded {
+        let Some(d) = self.lp.ray() else {
+            return Seeded::Nothing;
+        };
+        let (u, scale) = (self.lp.u(), self.lp.scale());
+        let at = |v: &V6| -> V6 { std::array::from_fn(|i| scale[i] * v[i]) };
+        let (u, d) = (at(u), at(d));
+        let (cu, cd) = (dot6(c, &u), dot6(c, &d));
+        if cd.is_nan() || cd <= 0.0 || !cu.is_finite() {
+            return Seeded::Nothing;
+        }
+        let t = ((reach - cu) / cd).max(0.0);
+        Seeded::Ray(std::array::from_fn(|i| u[i] + t * d[i]))
+    }
+}
+
+/// What a seed LP gives for an objective.
+enum Seeded {
+    /// The guess of the active set read off its optimum, and its pivots.
+    Guess(Guess, u64),
+    /// It is unbounded: a point of its polyhedron (so of the exact polar set, which contains
+    /// it) whose objective reaches the amplification limit.
+    Ray(V6),
+    /// Nothing to go on.
+    Nothing,
+}
+
+/// How the active-set path ends for an objective.
+pub(crate) enum Solved {
+    /// An answer to be certified.
+    Optimal(Answer),
+    /// A seed LP is unbounded: its ray's point ([`Seeded::Ray`]), the evidence that no forces
+    /// balance the wrench, to be checked on the original data.
+    Unbounded(V6),
 }
 
 /// An answer of the active-set path: `y` and every block's force `z_b` in block coordinates.
@@ -412,10 +450,11 @@ impl ActiveSet {
     /// together, whose optimum the polyhedra misplace), they are skipped, but for every
     /// [`sfc_core::EXPLORE`]-th solve, and the interior point's crossover finds the active set
     /// instead.
-    pub(crate) fn solve(&mut self, c: &V6, warm: bool) -> Option<Answer> {
+    /// A seed LP that is unbounded ends the path with its ray's point at objective `reach`.
+    pub(crate) fn solve(&mut self, c: &V6, warm: bool, reach: f64) -> Option<Solved> {
         if warm && let Some(guess) = self.last.take() {
             if let Some(a) = self.refine(guess, c, 0, false) {
-                return Some(a);
+                return Some(Solved::Optimal(a));
             }
         }
         self.last = None;
@@ -431,15 +470,17 @@ impl ActiveSet {
         }
         let mut pivots = 0;
         for i in 0..self.seeds.len() {
-            let Some((guess, p)) = self.seeds[i].guess(&self.faces, c) else {
-                continue;
+            let (guess, p) = match self.seeds[i].guess(&self.faces, c, reach) {
+                Seeded::Guess(guess, p) => (guess, p),
+                Seeded::Ray(y) => return Some(Solved::Unbounded(y)),
+                Seeded::Nothing => continue,
             };
             if i == 0 {
                 self.lp_point = Some((*c, *self.seeds[0].lp.u()));
             }
             pivots += p;
             if let Some(a) = self.refine(guess, c, pivots, true) {
-                return Some(a);
+                return Some(Solved::Optimal(a));
             }
         }
         None

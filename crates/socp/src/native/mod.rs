@@ -131,6 +131,10 @@ pub const GAP_TOL: f64 = 1e-9;
 /// at most `GAP_TOL` plus what was added.
 pub const PROJECTED_TOL: f64 = 8.0 * GAP_TOL;
 
+/// How far past the amplification limit a seed LP's ray is followed (its objective), so that
+/// the point is still past it once scaled into the exact polar set by its loads' round-off.
+const RAY_REACH: f64 = 4.0;
+
 /// Rounds of putting an answer's forces into their cones and balancing them again.
 const PROJECTIONS: usize = 3;
 
@@ -519,7 +523,7 @@ fn scaled_column(g: &nalgebra::Matrix6x4<f64>, k: usize, d: &V6, factor: f64) ->
 
 impl Native {
     /// The method for a grasp of `contacts`: the blocks and their rows, once. A contact that
-    /// repeats an earlier one to [`SNAP`] ([`snapped`]) gets that one's rows.
+    /// repeats an earlier one to `SNAP = 1e-10` (`snapped`) gets that one's rows.
     pub fn new(contacts: Vec<Contact>) -> Self {
         let length = sfc_core::characteristic_length(&contacts);
         let inv = 1.0 / length;
@@ -759,10 +763,16 @@ impl Native {
     /// The main path: the optimum from its active set (see [`active`]), accepted only through the
     /// certificates the interior-point method stops on ([`certify`]). Returns the counters
     /// (Newton steps as iterations, the LP's pivots), or `None` for the interior-point method.
-    fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Counters> {
+    fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Result<Counters, V6>> {
         let set = self.active.as_mut()?;
         let warm = self.active_start.warm(self.warm && set.has_last());
-        let answer = set.solve(c, warm)?;
+        let answer = match set.solve(c, warm, RAY_REACH * goal.limit)? {
+            active::Solved::Optimal(answer) => answer,
+            active::Solved::Unbounded(y) => {
+                set.seed_won();
+                return Some(Err(y));
+            }
+        };
         let counters = self.accept(&answer, c, goal)?;
         if answer.lp
             && let Some(set) = self.active.as_mut()
@@ -770,7 +780,7 @@ impl Native {
             set.seed_won();
         }
         self.active_start.record(warm && !answer.lp, answer.work());
-        Some(counters)
+        Some(Ok(counters))
     }
 
     /// The interior point on a working set of blocks (for grasps of [`WORKING_MIN`] blocks or
@@ -1097,10 +1107,24 @@ impl Distributor for Native {
             }
             Err(e) => return Err(e),
         };
-        if let Some(k) = self.by_active_set(&c, &goal)
-            && let Some(d) = self.accepted(w_ext, scale, k, Path::ActiveSet)
-        {
-            return Ok(d);
+        match self.by_active_set(&c, &goal) {
+            Some(Ok(k)) => {
+                if let Some(d) = self.accepted(w_ext, scale, k, Path::ActiveSet) {
+                    return Ok(d);
+                }
+            }
+            // A seed LP's ray: its point lies in the exact polar set, so with its objective at
+            // the limit it proves the verdict (checked on the original data) at the cost of one
+            // LP on the circumscribed cones.
+            Some(Err(y)) => {
+                let u = self.original_units(&y);
+                if let Some(certificate) = sfc_core::exact_certificate(&self.contacts, w_ext, &[u])
+                {
+                    self.path = Some(Path::ActiveSet);
+                    return Err(DistributeError::Infeasible { certificate });
+                }
+            }
+            None => {}
         }
         match self.by_working_set(&c, &goal) {
             Some(Ok(k)) => {
