@@ -95,14 +95,35 @@ impl Balance {
         if before <= SETTLED * sizes {
             return (before, before);
         }
-        let cut = 1e-12 * self.gram.singular_values.max();
+        // A contact that carries no force sits at its cone's apex, where any correction but a
+        // push along its normal leaves the cone: it is left at zero, and the correction goes to
+        // the contacts that carry the answer.
+        let idle: Vec<bool> = forces.iter().map(|f| f.iter().all(|x| *x == 0.0)).collect();
+        let restrict = idle.iter().any(|&i| i) && !idle.iter().all(|&i| i);
+        let support;
+        let gram = if restrict {
+            let mut g = Matrix6::<f64>::zeros();
+            for (cols, _) in self.columns.iter().zip(&idle).filter(|(_, i)| !**i) {
+                for (_, _, col) in cols {
+                    g += col * col.transpose();
+                }
+            }
+            support = g.svd(true, true);
+            &support
+        } else {
+            &self.gram
+        };
+        let cut = 1e-12 * gram.singular_values.max();
         let mut moved = forces.to_vec();
         for _ in 0..STEPS {
-            let Ok(y) = self.gram.solve(&r, cut) else {
+            let Ok(y) = gram.solve(&r, cut) else {
                 break;
             };
             moved.copy_from_slice(forces);
-            for (f, cols) in moved.iter_mut().zip(&self.columns) {
+            for ((f, cols), &i) in moved.iter_mut().zip(&self.columns).zip(&idle) {
+                if restrict && i {
+                    continue;
+                }
                 for (k, unit, col) in cols {
                     f[*k] -= unit * col.dot(&y);
                 }
@@ -168,5 +189,37 @@ mod tests {
         let (_, after) = Balance::new(&plain).apply(&Wrench::zeros(), &mut g);
         assert!(after < 1e-14, "{after}");
         assert!(g.iter().all(|f| f[1..] == [0.0; 3]), "{g:?}");
+    }
+
+    #[test]
+    fn a_contact_that_carries_no_force_is_left_at_zero() {
+        // Two opposed soft fingers carry the answer; a third, idle, would be pushed out of its
+        // cone by any correction but one along its normal.
+        let model = Model::SoftLinear { mu: 0.5, mu_s: 2.0 };
+        let mut contacts = crate::testing::opposed(model).to_vec();
+        contacts.push(
+            Contact::new(
+                crate::Vec3::new(0.0, 10.0, 0.0),
+                crate::Vec3::new(0.0, -1.0, 0.0),
+                None,
+                model,
+            )
+            .expect("valid"),
+        );
+        let exact = [[5.0, 0.0, 0.5, 0.0], [5.0, 0.0, 0.5, 0.0], [0.0; 4]];
+        let mut total = [0.0; 6];
+        for (c, f) in contacts.iter().zip(&exact) {
+            for (t, x) in total.iter_mut().zip(c.wrench(f)) {
+                *t += x;
+            }
+        }
+        let w = Wrench::new(
+            -total[0], -total[1], -total[2], -total[3], -total[4], -total[5],
+        );
+        let mut f = exact;
+        f[0][1] += 1e-6;
+        let (before, after) = Balance::new(&contacts).apply(&w, &mut f);
+        assert!(before > 1e-7 && after < 1e-13, "{before} {after}");
+        assert_eq!(f[2], [0.0; 4]);
     }
 }

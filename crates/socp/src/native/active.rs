@@ -143,6 +143,9 @@ pub(crate) struct ActiveSet {
     /// Solves, and of those that tried the LPs' guesses how many were certified (halved
     /// together now and then, so that they follow the recent wrenches).
     solves: u32,
+    /// Newton steps since the last [`ActiveSet::solve`] began, the failed guesses' included:
+    /// what choosing a start cost.
+    steps_spent: std::cell::Cell<u32>,
     seed_tries: u32,
     seed_wins: u32,
     /// The coarse LP's optimum for the last objective it was solved for.
@@ -356,18 +359,6 @@ pub(crate) struct Answer {
     pub(crate) lp: bool,
 }
 
-impl Answer {
-    /// The work of the solve, in Newton steps (an LP solve counted as about two).
-    pub(crate) fn work(&self) -> f64 {
-        f64::from(self.steps)
-            + if self.lp {
-                2.0 + self.pivots as f64 / 4.0
-            } else {
-                0.0
-            }
-    }
-}
-
 impl ActiveSet {
     /// The path for `blocks` (each block's rows, in the iteration's coordinates); `None` if the
     /// LP cannot be built (then every solve uses the interior-point method).
@@ -402,6 +393,7 @@ impl ActiveSet {
             seeds,
             last: None,
             solves: 0,
+            steps_spent: std::cell::Cell::new(0),
             seed_tries: 0,
             seed_wins: 0,
             lp_point: None,
@@ -451,7 +443,22 @@ impl ActiveSet {
     /// [`sfc_core::EXPLORE`]-th solve, and the interior point's crossover finds the active set
     /// instead.
     /// A seed LP that is unbounded ends the path with its ray's point at objective `reach`.
-    pub(crate) fn solve(&mut self, c: &V6, warm: bool, reach: f64) -> Option<Solved> {
+    /// Returns with it the work the solve cost, in Newton steps (an LP solve counted as about
+    /// two), failed guesses included: what a warm or a cold start is judged by.
+    pub(crate) fn solve(&mut self, c: &V6, warm: bool, reach: f64) -> (Option<Solved>, f64) {
+        self.steps_spent.set(0);
+        let mut lp_work = 0.0;
+        let solved = self.solve_counted(c, warm, reach, &mut lp_work);
+        (solved, f64::from(self.steps_spent.get()) + lp_work)
+    }
+
+    fn solve_counted(
+        &mut self,
+        c: &V6,
+        warm: bool,
+        reach: f64,
+        lp_work: &mut f64,
+    ) -> Option<Solved> {
         if warm && let Some(guess) = self.last.take() {
             if let Some(a) = self.refine(guess, c, 0, false) {
                 return Some(Solved::Optimal(a));
@@ -470,7 +477,9 @@ impl ActiveSet {
         }
         let mut pivots = 0;
         for i in 0..self.seeds.len() {
-            let (guess, p) = match self.seeds[i].guess(&self.faces, c, reach) {
+            let seeded = self.seeds[i].guess(&self.faces, c, reach);
+            *lp_work += 2.0 + self.seeds[i].lp.pivots() as f64 / 4.0;
+            let (guess, p) = match seeded {
                 Seeded::Guess(guess, p) => (guess, p),
                 Seeded::Ray(y) => return Some(Solved::Unbounded(y)),
                 Seeded::Nothing => continue,
@@ -687,6 +696,7 @@ impl ActiveSet {
         let mut halvings = 0;
         let mut sys = System::default();
         for step in 0..MAX_NEWTON {
+            self.steps_spent.set(self.steps_spent.get() + 1);
             self.assemble(g, c, &offsets, n, &mut sys)?;
             let size = sys.res / (1.0 + sys.terms) + sys.con;
             if !size.is_finite() {

@@ -766,7 +766,11 @@ impl Native {
     fn by_active_set(&mut self, c: &V6, goal: &ipm::Goal) -> Option<Result<Counters, V6>> {
         let set = self.active.as_mut()?;
         let warm = self.active_start.warm(self.warm && set.has_last());
-        let answer = match set.solve(c, warm, RAY_REACH * goal.limit)? {
+        let (solved, work) = set.solve(c, warm, RAY_REACH * goal.limit);
+        // A warm start is charged with everything it cost, a failed guess from the last
+        // optimum and the LPs after it included.
+        self.active_start.record(warm, work);
+        let answer = match solved? {
             active::Solved::Optimal(answer) => answer,
             active::Solved::Unbounded(y) => {
                 set.seed_won();
@@ -779,7 +783,6 @@ impl Native {
         {
             set.seed_won();
         }
-        self.active_start.record(warm && !answer.lp, answer.work());
         Some(Ok(counters))
     }
 
@@ -873,14 +876,15 @@ impl Native {
             )
         };
         let (mut end, mut iterations) = run(self, warm);
-        let mut started_warm = warm.is_some();
-        if started_warm && end.is_err() {
-            started_warm = false;
+        // A warm start that needs the cold one after it is charged with both.
+        let mut spent = iterations;
+        if warm.is_some() && end.is_err() {
             (end, iterations) = run(self, None);
+            spent += iterations;
         }
         if matches!(end, Ok(End::Optimal)) {
             self.warm_ready = true;
-            self.start.record(started_warm, f64::from(iterations));
+            self.start.record(warm.is_some(), f64::from(spent));
         }
         (end, iterations)
     }
