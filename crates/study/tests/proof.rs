@@ -95,3 +95,36 @@ fn short_rays_beside_long_columns_are_pushed_into_the_polar_set() {
         );
     }
 }
+
+/// On the agreement suite (the flask, the random grasps, the exact rings), polar lent the exact
+/// proof leaves no more wrenches unproven than the exact solver itself: where the exact cones
+/// decide "cannot be balanced", their certificate holds for the inscribed cones too.
+#[test]
+fn polar_lent_the_exact_proof_leaves_no_more_unproven_than_the_exact_solver() {
+    use sfc_scenarios::suite;
+    let mut cases = suite::flask_cases();
+    cases.extend(suite::random_cases(300));
+    cases.extend(suite::ring_cases());
+    let (mut wrenches, mut polar_unproven, mut exact_unproven) = (0, 0, 0);
+    for case in cases {
+        let lin = sfc_core::Linearization::new(case.j, case.k).expect("valid");
+        let g = Grasp::new(case.contacts.clone(), lin).expect("valid grasp");
+        let mut polar = ExactProof::new(Polar::new(g.clone()), g.clone());
+        let mut exact = sfc_socp::Native::new(case.contacts.clone());
+        for w in &case.wrenches {
+            wrenches += 1;
+            if matches!(polar.distribute(w), Err(DistributeError::Unproven { .. })) {
+                polar_unproven += 1;
+            }
+            if matches!(exact.distribute(w), Err(DistributeError::Unproven { .. })) {
+                exact_unproven += 1;
+            }
+        }
+    }
+    println!("{wrenches} wrenches: polar {polar_unproven} unproven, exact {exact_unproven}");
+    assert!(wrenches > 3000, "{wrenches}");
+    assert!(
+        polar_unproven <= exact_unproven,
+        "polar {polar_unproven}, exact {exact_unproven}"
+    );
+}
