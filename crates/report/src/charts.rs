@@ -186,6 +186,21 @@ impl Series {
     }
 }
 
+/// A series' `(J, K)` cells as dots of its colour at `alpha`, with their legend entry.
+fn cells<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    se: &Series,
+    pts: &[(f64, f64)],
+    alpha: f64,
+) -> DrawResult<DB> {
+    let style = se.color.mix(alpha).filled();
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, style)))?
+        .label(format!("{}: one cell (J, K)", se.name))
+        .legend(move |(x, y)| Circle::new((x + 12, y), 4, style));
+    Ok(())
+}
+
 /// The series of `rows`: one per model coloured by model where the rows are of one scenario,
 /// else one per (scenario, model) in turn through the palette.
 fn series(rows: &[&SweepRow]) -> Vec<Series> {
@@ -654,13 +669,8 @@ impl Chart for AccuracyVsCost<'_> {
                         (x > 0.0 && y > 0.0 && y.is_finite()).then_some((x, y, *f))
                     })
                     .collect();
-                chart
-                    .draw_series(
-                        pts.iter()
-                            .map(|&(x, y, _)| Circle::new((x, y), 4, color.mix(0.55).filled())),
-                    )?
-                    .label(format!("{}: one cell (J, K)", se.name))
-                    .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.55).filled()));
+                let dots: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
+                cells(&mut chart, se, &dots, 0.55)?;
                 let mut f: Vec<(f64, f64)> =
                     pts.iter().filter(|p| p.2).map(|p| (p.0, p.1)).collect();
                 f.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -811,20 +821,13 @@ impl Chart for BracketVsExcess<'_> {
                 .label("gap = excess (the certificate is exact)")
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], diag));
             for se in &all {
-                let color = se.color;
                 let pts: Vec<(f64, f64)> = rows
                     .iter()
                     .filter(|r| se.holds(r))
                     .filter_map(|r| pick(r))
                     .filter(|p| ok(*p))
                     .collect();
-                chart
-                    .draw_series(
-                        pts.iter()
-                            .map(|&(x, y)| Circle::new((x, y), 4, color.mix(0.6).filled())),
-                    )?
-                    .label(format!("{}: one cell (J, K)", se.name))
-                    .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.6).filled()));
+                cells(&mut chart, se, &pts, 0.6)?;
             }
             if pi == 0 {
                 legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
@@ -1007,13 +1010,7 @@ impl Chart for Q1Error<'_> {
                 .filter_map(|r| point(r))
                 .filter(|p| ok(*p))
                 .collect();
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&(x, y)| Circle::new((x, y), 4, color.mix(0.5).filled())),
-                )?
-                .label(format!("{}: one cell (J, K)", se.name))
-                .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.mix(0.5).filled()));
+            cells(&mut chart, se, &pts, 0.5)?;
             let style = color.stroke_width(2);
             chart
                 .draw_series(LineSeries::new(lower_front(&pts), style))?
