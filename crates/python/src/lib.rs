@@ -402,15 +402,7 @@ fn solve_many(
         )));
     }
     let spec = spec_of(method, j, k, backend, warm, bracket).map_err(raise)?;
-    let threads = match threads {
-        None => None,
-        Some(t) if t >= 1 => Some(t as usize),
-        Some(t) => {
-            return Err(PyValueError::new_err(format!(
-                "--threads: must be at least 1, got {t}"
-            )));
-        }
-    };
+    let threads = threads_arg(threads)?;
     let wrenches = wrenches_list
         .iter()
         .enumerate()
@@ -418,12 +410,7 @@ fn solve_many(
         .collect::<Result<Vec<_>, _>>()
         .map_err(raise)?;
     drop(wrenches_list);
-    let work = |g: &PyGrasp, i: usize, w: &[Wrench]| {
-        g.run(&spec, w).map_err(|e| match e {
-            Failure::Input(m) => Failure::Input(format!("grasps[{i}]: {m}")),
-            Failure::Internal(m) => Failure::Internal(format!("grasps[{i}]: {m}")),
-        })
-    };
+    let work = |g: &PyGrasp, i: usize, w: &[Wrench]| g.run(&spec, w).map_err(|e| in_grasp(i, e));
     let answers: Result<Vec<Answers>, Failure> = py.detach(|| {
         let all = || {
             grasps
@@ -433,14 +420,7 @@ fn solve_many(
                 .map(|(i, (g, w))| work(g.get(), i, w))
                 .collect()
         };
-        match threads {
-            None => all(),
-            Some(t) => rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?
-                .install(all),
-        }
+        on_threads(threads, all)
     });
     answers
         .map_err(raise)?
@@ -469,6 +449,40 @@ fn quality_spec(
     Ok(spec)
 }
 
+/// `threads=` of the functions over many grasps: `None` (all cores) or at least 1.
+fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(t) if t >= 1 => Ok(Some(t as usize)),
+        Some(t) => Err(PyValueError::new_err(format!(
+            "--threads: must be at least 1, got {t}"
+        ))),
+    }
+}
+
+/// A failure on grasp `i` of a list, its message prefixed with `grasps[i]`.
+fn in_grasp(i: usize, e: Failure) -> Failure {
+    match e {
+        Failure::Input(m) => Failure::Input(format!("grasps[{i}]: {m}")),
+        Failure::Internal(m) => Failure::Internal(format!("grasps[{i}]: {m}")),
+    }
+}
+
+/// Runs `all` on rayon's global pool, or on a pool of `threads` threads.
+fn on_threads<T: Send>(
+    threads: Option<usize>,
+    all: impl FnOnce() -> Result<T, Failure> + Send,
+) -> Result<T, Failure> {
+    match threads {
+        None => all(),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?
+            .install(all),
+    }
+}
+
 /// `sfc quality` for many grasps at once, in parallel (rayon), the GIL released: one report (JSON
 /// text) per grasp, in order.
 #[pyfunction]
@@ -485,15 +499,7 @@ fn quality_many(
     threads: Option<i64>,
 ) -> PyResult<Vec<String>> {
     let spec = quality_spec(j, k, exact, tolerance, length).map_err(raise)?;
-    let threads = match threads {
-        None => None,
-        Some(t) if t >= 1 => Some(t as usize),
-        Some(t) => {
-            return Err(PyValueError::new_err(format!(
-                "--threads: must be at least 1, got {t}"
-            )));
-        }
-    };
+    let threads = threads_arg(threads)?;
     let reports: Result<Vec<String>, Failure> = py.detach(|| {
         let all = || {
             grasps
@@ -502,21 +508,11 @@ fn quality_many(
                 .map(|(i, g)| {
                     sfc_cli::quality_report(&g.get().contacts, &spec)
                         .map(|v| v.to_string())
-                        .map_err(|e| match e {
-                            Failure::Input(m) => Failure::Input(format!("grasps[{i}]: {m}")),
-                            Failure::Internal(m) => Failure::Internal(format!("grasps[{i}]: {m}")),
-                        })
+                        .map_err(|e| in_grasp(i, e))
                 })
                 .collect()
         };
-        match threads {
-            None => all(),
-            Some(t) => rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?
-                .install(all),
-        }
+        on_threads(threads, all)
     });
     reports.map_err(raise)
 }
