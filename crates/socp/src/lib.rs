@@ -37,11 +37,11 @@
 //! [`Distributor`]: sfc_core::Distributor
 
 mod clarabel;
-mod native;
+pub mod native;
 mod proof;
 
 pub use clarabel::{Clarabel, SOCP_TOL};
-pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native, Path};
+pub use native::{FEAS_TOL, GAP_TOL, MAX_ITER, Native, Path, Settings as NativeSettings};
 pub use proof::ExactProof;
 
 use sfc_core::{Contact, DistributeError, Distributor};

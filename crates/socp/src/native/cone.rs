@@ -306,6 +306,31 @@ pub(crate) fn max_step<const N: usize>(x: &[f64; N], det_x: f64, d: &[f64; N]) -
     }
 }
 
+/// Unit tail vectors that complete the unit tail vector `hat` (entries `1..N`) to an orthonormal
+/// basis of the tail: for `N = 3` the one perpendicular vector, for `N = 4` two (the branchless
+/// basis of Duff et al., "Building an orthonormal basis, revisited", JCGT 2017). Unused entries
+/// are zero.
+#[inline(always)]
+pub(crate) fn complement<const N: usize>(hat: &[f64; N]) -> [[f64; N]; 2] {
+    let mut out = [[0.0; N]; 2];
+    match N {
+        3 => {
+            out[0][1] = -hat[2];
+            out[0][2] = hat[1];
+        }
+        4 => {
+            let (x, y, z) = (hat[1], hat[2], hat[3]);
+            let sign = 1.0_f64.copysign(z);
+            let a = -1.0 / (sign + z);
+            let b = x * y * a;
+            (out[0][1], out[0][2], out[0][3]) = (1.0 + sign * x * x * a, sign * b, -sign * x);
+            (out[1][1], out[1][2], out[1][3]) = (b, sign + y * y * a, -y);
+        }
+        _ => {}
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -364,5 +389,34 @@ mod tests {
         assert_eq!(max_step(&x, det(&x), &[1.0, 0.5, 0.0, 0.0]), f64::INFINITY);
         assert!((max_step(&[2.0], 4.0, &[-4.0]) - 0.5).abs() < 1e-15);
         assert_eq!(max_step(&[2.0], 4.0, &[1.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_complement_completes_an_orthonormal_basis_of_the_tail() {
+        let dirs: [[f64; 3]; 5] = [
+            [0.6, -0.64, 0.48],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [1e-9, -2e-9, -1.0],
+            [-0.8, 0.0, 0.6],
+        ];
+        for d in dirs {
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let hat = [0.0, d[0] / n, d[1] / n, d[2] / n];
+            let p = complement(&hat);
+            let basis = [hat, p[0], p[1]];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    assert!(
+                        (dot(&basis[i], &basis[j]) - want).abs() < 1e-14,
+                        "{d:?} {p:?}"
+                    );
+                }
+            }
+        }
+        let p = complement(&[0.0, 0.6, -0.8]);
+        assert!(p[0][0] == 0.0 && (p[0][1] * 0.6 - p[0][2] * 0.8).abs() < 1e-16);
+        assert!((dot(&p[0], &p[0]) - 1.0).abs() < 1e-15);
     }
 }

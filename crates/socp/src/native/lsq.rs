@@ -14,11 +14,6 @@
 
 use super::V6;
 
-/// A diagonal entry of `R` below this fraction of its column's length is round-off: it is
-/// raised to that, so that the step in that direction is finite (the rule is relative to each
-/// column, so it does not depend on how the variables are scaled).
-const DIAGONAL_FLOOR: f64 = 1e-14;
-
 /// The Householder factorization `B = Q R` of the stacked rows' first `rank` columns (the
 /// iteration's coordinates from `rank` on are outside the rows' span and held at zero).
 #[derive(Debug, Clone, Copy)]
@@ -33,8 +28,11 @@ pub(crate) struct Factor {
 
 impl Factor {
     /// Factors `rows` in place (their part below the diagonal becomes the reflections' vectors).
-    /// `None` if an entry is not finite.
-    pub(crate) fn new(rows: &mut [V6], rank: usize) -> Option<Self> {
+    /// A diagonal entry of `R` below `relative_floor` of its column's length is round-off: it is raised
+    /// to that, so that the step in that direction is finite (the rule is relative to each
+    /// column, so it does not depend on how the variables are scaled). `None` if an entry is not
+    /// finite.
+    pub(crate) fn new(rows: &mut [V6], rank: usize, relative_floor: f64) -> Option<Self> {
         let mut r = [[0.0; 6]; 6];
         for (i, row) in r.iter_mut().enumerate() {
             row[i] = 1.0;
@@ -87,7 +85,7 @@ impl Factor {
                 }
                 diag = beta;
             }
-            let floor = DIAGONAL_FLOOR * norm;
+            let floor = relative_floor * norm;
             r[j][j] = if diag.abs() >= floor {
                 diag
             } else {
@@ -211,7 +209,7 @@ mod tests {
         let r1 = [0.3, -0.1, 0.2, 0.05, -0.4, 0.1];
         let a0 = rows();
         let mut a = a0.clone();
-        let f = Factor::new(&mut a, 6).expect("finite");
+        let f = Factor::new(&mut a, 6, 1e-14).expect("finite");
         let mut b = b0.clone();
         let x = f.solve(&a, &r1, &mut b);
         // B^T (B x - b) = r1, and the residual returned is B x - b.
@@ -235,7 +233,7 @@ mod tests {
                 r
             })
             .collect();
-        let f = Factor::new(&mut a, 4).expect("finite");
+        let f = Factor::new(&mut a, 4, 1e-14).expect("finite");
         let mut b = vec![1.0; a.len()];
         let x = f.solve(&a, &[1.0; 6], &mut b);
         assert_eq!((x[4], x[5]), (0.0, 0.0));
@@ -254,7 +252,7 @@ mod tests {
         let x_true: V6 = [1.0, -2.0, 3.0, 0.5, -1.5, 2.5];
         let b0 = times(&a0, &x_true);
         let mut a = a0.clone();
-        let f = Factor::new(&mut a, 6).expect("finite");
+        let f = Factor::new(&mut a, 6, 1e-14).expect("finite");
         let mut b = b0.clone();
         let x = f.solve(&a, &[0.0; 6], &mut b);
         for c in 0..6 {

@@ -1,0 +1,129 @@
+//! The dense kernels of the Newton step: Gaussian elimination with partial pivoting, and the
+//! least-norm solution by the singular value decomposition where the system is singular.
+
+use super::newton::MAX_UNKNOWNS;
+
+/// The least-norm solution of `m x = b` (leading `n x n` block) in the least-squares sense, by
+/// the singular value decomposition: directions whose singular value is below `threshold` are
+/// left out. `None` if it is not finite.
+pub(super) fn least_norm(
+    m: &[[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    b: &[f64; MAX_UNKNOWNS],
+    n: usize,
+    threshold: f64,
+) -> Option<[f64; MAX_UNKNOWNS]> {
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| m[i][j]);
+    let rhs = nalgebra::DVector::from_fn(n, |i, _| b[i]);
+    let x = a.svd(true, true).solve(&rhs, threshold).ok()?;
+    let mut out = [0.0; MAX_UNKNOWNS];
+    for (o, v) in out.iter_mut().zip(x.iter()) {
+        *o = *v;
+    }
+    out.iter().all(|v| v.is_finite()).then_some(out)
+}
+
+/// Solves `m x = b` for the leading `n x n` block by Gaussian elimination with partial pivoting;
+/// `x` replaces `b`. Returns `false` on a pivot below `threshold` (the Newton system's
+/// `pivot_tol` times the size of its entries: its largest constraint-gradient entry or diagonal
+/// entry of the curvature).
+pub(super) fn solve_in_place(
+    m: &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    b: &mut [f64; MAX_UNKNOWNS],
+    n: usize,
+    threshold: f64,
+) -> bool {
+    let mut inverse = [0.0; MAX_UNKNOWNS];
+    for k in 0..n {
+        let mut p = k;
+        let mut best = m[k][k].abs();
+        for r in k + 1..n {
+            let v = m[r][k].abs();
+            if v > best {
+                best = v;
+                p = r;
+            }
+        }
+        if best.is_nan() || best <= threshold {
+            return false;
+        }
+        if p != k {
+            // Only the columns still to be eliminated (the rest is not read again).
+            let (upper, lower) = m.split_at_mut(p);
+            upper[k][k..n].swap_with_slice(&mut lower[0][k..n]);
+            b.swap(p, k);
+        }
+        let inv = 1.0 / m[k][k];
+        inverse[k] = inv;
+        let (done, rest) = m.split_at_mut(k + 1);
+        let pivot_row = &done[k][..n];
+        let bk = b[k];
+        for (row, br) in rest[..n - k - 1].iter_mut().zip(&mut b[k + 1..n]) {
+            let f = row[k] * inv;
+            if f != 0.0 {
+                for (x, p) in row[k + 1..n].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= f * p;
+                }
+                *br -= f * bk;
+            }
+        }
+    }
+    // Back substitution by columns, with the pivots' inverses: each unknown, once known, is
+    // taken out of the rows above it (no serial chain of divisions and subtractions).
+    for k in (0..n).rev() {
+        let x = b[k] * inverse[k];
+        b[k] = x;
+        for (br, row) in b[..k].iter_mut().zip(m.iter()) {
+            *br -= row[k] * x;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_singular_consistent_system_gets_its_least_norm_solution() {
+        // Rank 2 in 3 unknowns: x_0 + x_1 = 2 (twice) and x_2 = 1; every (t, 2 - t, 1) solves
+        // it, the least-norm one is (1, 1, 1).
+        let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        m[0][..3].copy_from_slice(&[1.0, 1.0, 0.0]);
+        m[1][..3].copy_from_slice(&[2.0, 2.0, 0.0]);
+        m[2][..3].copy_from_slice(&[0.0, 0.0, 1.0]);
+        let mut b = [0.0; MAX_UNKNOWNS];
+        b[..3].copy_from_slice(&[2.0, 4.0, 1.0]);
+        assert!(!solve_in_place(&mut m.clone(), &mut b.clone(), 3, 2e-12));
+        let x = least_norm(&m, &b, 3, 2e-12).expect("finite");
+        for (i, want) in [1.0, 1.0, 1.0].iter().enumerate() {
+            assert!((x[i] - want).abs() < 1e-14, "{x:?}");
+        }
+    }
+
+    #[test]
+    fn elimination_solves_a_permuted_system() {
+        let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        let rows = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, -1.0]];
+        for (i, r) in rows.iter().enumerate() {
+            m[i][..3].copy_from_slice(r);
+        }
+        let x = [1.0, -2.0, 0.5];
+        let mut b = [0.0; MAX_UNKNOWNS];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| rows[i][j] * x[j]).sum();
+        }
+        assert!(solve_in_place(&mut m, &mut b, 3, 3e-12));
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14, "{b:?}");
+        }
+        let mut singular = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        singular[0][0] = 1.0;
+        singular[1][0] = 2.0;
+        assert!(!solve_in_place(
+            &mut singular,
+            &mut [1.0; MAX_UNKNOWNS],
+            2,
+            2e-12
+        ));
+    }
+}
