@@ -269,56 +269,45 @@ pub struct Solver<D: ?Sized = dyn Distributor> {
 /// object).
 pub type SendSolver = Solver<dyn Distributor + Send>;
 
-/// The two kinds of method object a [`Solver`] holds, and how each is built.
+/// The kind of method object a [`Solver`] holds. Every method is built as one that may move
+/// between threads (`Box<dyn Distributor + Send>`, which converts into either kind); HiGHS's
+/// l1lp model, a C object that may not, only where the kind can hold it.
 pub trait MethodObject: Distributor {
     /// Whether the method object may move between threads.
     const MOVABLE: bool;
-    /// The polar method (with the exact problem's proof lent), boxed.
-    fn polar(p: ExactProof<Polar>) -> Box<Self>;
-    /// An l1lp backend by name (`None`: not compiled in, or not of this kind).
-    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>>;
-    /// A socp backend by name.
-    fn socp(
-        name: &str,
-        contacts: Vec<Contact>,
-        warm: bool,
-    ) -> Option<Result<Box<Self>, DistributeError>>;
+    /// HiGHS's l1lp method, where this kind can hold it and it is compiled in.
+    fn highs(_g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
+        None
+    }
 }
 
 impl MethodObject for dyn Distributor {
     const MOVABLE: bool = false;
-    fn polar(p: ExactProof<Polar>) -> Box<Self> {
-        Box::new(p)
-    }
-    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_l1lp::backend(name, g.clone())
+    fn highs(g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
+        sfc_l1lp::backend("highs", g.clone())
             .map(|r| r.map(|b| Box::new(ExactProof::new(b, g)) as Box<Self>))
-    }
-    fn socp(
-        name: &str,
-        contacts: Vec<Contact>,
-        warm: bool,
-    ) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_socp::backend(name, contacts, warm).map(|r| r.map(|b| b as Box<dyn Distributor>))
     }
 }
 
 impl MethodObject for dyn Distributor + Send {
     const MOVABLE: bool = true;
-    fn polar(p: ExactProof<Polar>) -> Box<Self> {
-        Box::new(p)
+}
+
+/// The l1lp backend `name` for `g`, with the exact problem's proof lent, as the kind `D`.
+fn l1lp<D>(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<D>, DistributeError>>
+where
+    D: MethodObject + ?Sized,
+    Box<dyn Distributor + Send>: Into<Box<D>>,
+{
+    if name == "highs" {
+        return D::highs(g);
     }
-    fn l1lp(name: &str, g: sfc_core::Grasp) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_l1lp::backend_send(name, g.clone())
-            .map(|r| r.map(|b| Box::new(ExactProof::new(b, g)) as Box<Self>))
-    }
-    fn socp(
-        name: &str,
-        contacts: Vec<Contact>,
-        warm: bool,
-    ) -> Option<Result<Box<Self>, DistributeError>> {
-        sfc_socp::backend(name, contacts, warm)
-    }
+    sfc_l1lp::backend_send(name, g.clone()).map(|r| {
+        r.map(|b| {
+            let proved: Box<dyn Distributor + Send> = Box::new(ExactProof::new(b, g));
+            proved.into()
+        })
+    })
 }
 
 /// `--backend` for the polar method.
@@ -356,7 +345,11 @@ fn unknown_socp_backend(name: &str) -> Failure {
     ))
 }
 
-impl<D: MethodObject + ?Sized> Solver<D> {
+impl<D> Solver<D>
+where
+    D: MethodObject + ?Sized,
+    Box<dyn Distributor + Send>: Into<Box<D>>,
+{
     /// The method `spec` names for `contacts`; every refusal names the flag or field.
     pub fn new(contacts: &[Contact], spec: &SolveSpec) -> Result<Self, Failure> {
         spec.check()?;
@@ -373,11 +366,12 @@ impl<D: MethodObject + ?Sized> Solver<D> {
                     Step4::Corrected
                 };
                 let polar = Polar::new(g.clone()).step4(step4).warm_start(spec.warm);
-                D::polar(ExactProof::new(polar, g))
+                let proved: Box<dyn Distributor + Send> = Box::new(ExactProof::new(polar, g));
+                proved.into()
             }
             Method::L1lp => {
                 let name = spec.backend.as_deref().unwrap_or("microlp");
-                match D::l1lp(name, g) {
+                match l1lp::<D>(name, g) {
                     Some(Ok(m)) => m,
                     Some(Err(e)) => return Err(Failure::Internal(format!("l1lp-{name}: {e}"))),
                     None => return Err(unknown_l1lp_backend(name, D::MOVABLE)),
@@ -385,8 +379,8 @@ impl<D: MethodObject + ?Sized> Solver<D> {
             }
             Method::Socp => {
                 let name = spec.backend.as_deref().unwrap_or(sfc_socp::BACKENDS[0]);
-                match D::socp(name, contacts.to_vec(), spec.warm) {
-                    Some(Ok(m)) => m,
+                match sfc_socp::backend(name, contacts.to_vec(), spec.warm) {
+                    Some(Ok(m)) => m.into(),
                     Some(Err(e)) => return Err(Failure::Internal(format!("socp-{name}: {e}"))),
                     None => return Err(unknown_socp_backend(name)),
                 }

@@ -82,6 +82,16 @@ pub enum DistributeError {
     },
 }
 
+impl DistributeError {
+    /// [`DistributeError::Failed`] for the method named `method`.
+    pub fn failed(method: &str, detail: impl Into<String>) -> Self {
+        DistributeError::Failed {
+            method: method.to_string(),
+            detail: detail.into(),
+        }
+    }
+}
+
 /// A method of force distribution, built once per grasp and asked for many wrenches.
 ///
 /// Work that depends only on the grasp (and linearization) is done at construction; `&mut self`
@@ -92,6 +102,13 @@ pub trait Distributor {
     /// Least-`s` contact forces that balance `w_ext`, or why there are none (a verdict of
     /// "cannot be balanced" with the certificate that proves it).
     fn distribute(&mut self, w_ext: &Wrench) -> Result<Distribution, DistributeError>;
+}
+
+/// A method object that may move between threads is a method object.
+impl From<Box<dyn Distributor + Send>> for Box<dyn Distributor> {
+    fn from(method: Box<dyn Distributor + Send>) -> Self {
+        method
+    }
 }
 
 /// A boxed method is a method: wrappers such as a proof lent from another method take either.

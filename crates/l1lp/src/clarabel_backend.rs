@@ -1,13 +1,11 @@
 //! The 1-norm LP on clarabel's interior-point method.
 
-use crate::method::{Backend, Decision, L1lp};
+use crate::method::{Backend, Decision, L1lp, Query};
 use crate::reduce::{ACCEPT_TOL, Reduced};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
-    SolverStatus, ZeroConeT,
-};
-use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
+use clarabel::solver::{NonnegativeConeT, ZeroConeT};
+use sfc_clarabel::Solver;
+use sfc_core::{DistributeError, Grasp};
 
 /// The tolerances handed to clarabel (gap, absolute and relative, and feasibility).
 pub const CLARABEL_TOL: f64 = 1e-10;
@@ -23,47 +21,16 @@ pub const CLARABEL_ACCURACY: f64 = 1e-7;
 pub type Clarabel = L1lp<ClarabelModel>;
 
 /// What [`Clarabel`] builds once per grasp: clarabel's solver, its symbolic factorization done.
+#[derive(Debug)]
 pub struct ClarabelModel {
-    solver: Option<DefaultSolver<f64>>,
+    solver: Option<Solver>,
     b: Vec<f64>,
 }
 
-impl std::fmt::Debug for ClarabelModel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ClarabelModel")
-            .field("rows", &self.b.len())
-            .finish()
-    }
-}
+impl Backend for ClarabelModel {
+    const NAME: &'static str = "l1lp-clarabel";
 
-fn settings() -> DefaultSettings<f64> {
-    let built = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .presolve_enable(false)
-        .tol_gap_abs(CLARABEL_TOL)
-        .tol_gap_rel(CLARABEL_TOL)
-        .tol_feas(CLARABEL_TOL)
-        .max_iter(200)
-        .build();
-    built.unwrap_or_default()
-}
-
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: ClarabelModel::NAME.to_string(),
-        detail: detail.into(),
-    }
-}
-
-impl Clarabel {
-    /// The method for `grasp`; builds the solver once.
-    pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
-        L1lp::build(grasp, ClarabelModel::new)
-    }
-}
-
-impl ClarabelModel {
-    fn new(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
+    fn build(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
         let (r, n) = (reduced.rows.len(), grasp.len());
         // A in compressed columns: column j holds the reduced rows, then -1 in row r + j.
         let mut colptr = Vec::with_capacity(n + 1);
@@ -85,52 +52,33 @@ impl ClarabelModel {
         let b = vec![0.0; r + n];
         let solver = if r > 0 {
             let cones = [ZeroConeT(r), NonnegativeConeT(n)];
-            Some(
-                DefaultSolver::new(&p, &q, &a, &b, &cones, settings())
-                    .map_err(|e| failed(format!("{e:?}")))?,
-            )
+            Some(Solver::new(
+                (&p, &q),
+                (&a, &b),
+                &cones,
+                CLARABEL_TOL,
+                Self::NAME,
+            )?)
         } else {
             None
         };
         Ok(ClarabelModel { solver, b })
     }
-}
 
-impl Backend for ClarabelModel {
-    const NAME: &'static str = "l1lp-clarabel";
-
-    fn decide(
-        &mut self,
-        grasp: &Grasp,
-        reduced: &Reduced,
-        rhs: &ReducedRhs,
-    ) -> Result<Decision, DistributeError> {
+    fn decide(&mut self, q: Query<'_>) -> Result<Decision, DistributeError> {
+        let (grasp, reduced, rhs) = (q.grasp, q.reduced, q.rhs);
         let Some(solver) = self.solver.as_mut() else {
-            return Err(failed("no equality rows to solve"));
+            return Err(DistributeError::failed(
+                ClarabelModel::NAME,
+                "no equality rows to solve",
+            ));
         };
         self.b[..rhs.values.len()].copy_from_slice(&rhs.values);
-        solver
-            .update_b(&self.b)
-            .map_err(|e| failed(format!("{e:?}")))?;
-        solver.solve();
-        let sol = &solver.solution;
-        let counters = Counters {
-            iterations: u64::from(sol.iterations),
-            ..Counters::default()
-        };
-        match sol.status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Ok(Decision::Unbalanced { past_limit: None });
-            }
-            SolverStatus::MaxIterations | SolverStatus::MaxTime => {
-                return Err(DistributeError::NotConverged {
-                    method: Self::NAME.to_string(),
-                    detail: format!("{:?}", sol.status),
-                });
-            }
-            other => return Err(failed(format!("{other:?}"))),
+        let (ended, counters) = solver.resolve(&self.b)?;
+        if ended == sfc_clarabel::Ended::Infeasible {
+            return Ok(Decision::Unbalanced { past_limit: None });
         }
+        let sol = solver.solution();
         // An interior point stops near the optimal vertex, not at it (by its gap tolerance, and
         // much further where the forces dwarf the wrench): crossed over to the vertex where the
         // basis it points at is proven optimal.
@@ -143,9 +91,10 @@ impl Backend for ClarabelModel {
                 let mut x = sol.x.clone();
                 let r = reduced.refine(&rhs.values, &mut x);
                 if r > ACCEPT_TOL {
-                    return Err(failed(format!(
-                        "the equilibrium rows hold to {r:e} of the wrench only"
-                    )));
+                    return Err(DistributeError::failed(
+                        ClarabelModel::NAME,
+                        format!("the equilibrium rows hold to {r:e} of the wrench only"),
+                    ));
                 }
                 x
             }
@@ -156,13 +105,6 @@ impl Backend for ClarabelModel {
                 past_limit: Some(lambda),
             });
         }
-        let forces = grasp.forces_from_lambda(&lambda);
-        let s = forces.iter().map(|f| f[0]).sum();
-        Ok(Decision::Balanced(Distribution {
-            s,
-            forces,
-            counters,
-            dual: None,
-        }))
+        Ok(Decision::balanced(grasp, &lambda, counters))
     }
 }

@@ -1,9 +1,9 @@
 //! The 1-norm LP on HiGHS (feature `highs`; HiGHS is built from C++ source).
 
-use crate::method::{Backend, Decision, L1lp};
+use crate::method::{Backend, Decision, L1lp, Query};
 use crate::reduce::{ACCEPT_TOL, REFINE_TOL, Reduced};
 use highs::{Col, HighsModelStatus, Model, RowProblem, Sense};
-use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
+use sfc_core::{Counters, DistributeError, Grasp};
 
 /// A column is on the optimal face when HiGHS prices it (its reduced cost, relative to the costs
 /// 1) within one of these of zero, tried in order: HiGHS's dual feasibility tolerance is 1e-7.
@@ -42,41 +42,12 @@ impl std::fmt::Debug for HighsModel {
     }
 }
 
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: HighsModel::NAME.to_string(),
-        detail: detail.into(),
-    }
-}
-
-impl Highs {
-    /// The method for `grasp`; builds the model once.
-    pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
-        L1lp::build(grasp, HighsModel::new)
-    }
-}
-
 impl HighsModel {
-    fn new(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
-        let norms: Vec<f64> = (0..grasp.len())
-            .map(|j| match reduced.column_norm(j) {
-                n if n > 0.0 => n,
-                _ => 1.0,
-            })
-            .collect();
-        let (model, y) = Self::build(reduced, &norms)?;
-        Ok(HighsModel {
-            norms,
-            model: Some(model),
-            y,
-        })
-    }
-
     /// The HiGHS model of the reduced rows, and its `y` columns. Columns are normalized
     /// (`x_j = |a_j| lambda_j`): a grasp whose spin friction dwarfs its size has columns 1e5 times
     /// longer than others, and HiGHS's absolute tolerances then dropped a needed 1e-10 on a long
     /// column, missing the rows by 2e-5 (robustness soak, seed 1835).
-    fn build(reduced: &Reduced, norms: &[f64]) -> Result<(Model, Vec<Col>), DistributeError> {
+    fn highs_model(reduced: &Reduced, norms: &[f64]) -> Result<(Model, Vec<Col>), DistributeError> {
         let mut pb = RowProblem::default();
         let lambda: Vec<Col> = norms
             .iter()
@@ -94,7 +65,8 @@ impl HighsModel {
             factors.push((*yi, -1.0));
             pb.add_row(0.0..=0.0, &factors);
         }
-        let mut model = Model::try_new(pb).map_err(|e| failed(format!("{e:?}")))?;
+        let mut model = Model::try_new(pb)
+            .map_err(|e| DistributeError::failed(HighsModel::NAME, format!("{e:?}")))?;
         model.make_quiet();
         model.set_sense(Sense::Minimise);
         Ok((model, y))
@@ -110,7 +82,9 @@ impl HighsModel {
         for (yi, v) in self.y.iter().zip(rhs) {
             model.change_column_bounds(*yi, *v..=*v);
         }
-        model.try_solve().map_err(|e| failed(format!("{e:?}")))
+        model
+            .try_solve()
+            .map_err(|e| DistributeError::failed(HighsModel::NAME, format!("{e:?}")))
     }
 }
 
@@ -209,15 +183,26 @@ impl HighsModel {
 impl Backend for HighsModel {
     const NAME: &'static str = "l1lp-highs";
 
-    fn decide(
-        &mut self,
-        grasp: &Grasp,
-        reduced: &Reduced,
-        rhs: &ReducedRhs,
-    ) -> Result<Decision, DistributeError> {
+    fn build(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
+        let norms: Vec<f64> = (0..grasp.len())
+            .map(|j| match reduced.column_norm(j) {
+                n if n > 0.0 => n,
+                _ => 1.0,
+            })
+            .collect();
+        let (model, y) = Self::highs_model(reduced, &norms)?;
+        Ok(HighsModel {
+            norms,
+            model: Some(model),
+            y,
+        })
+    }
+
+    fn decide(&mut self, q: Query<'_>) -> Result<Decision, DistributeError> {
+        let (grasp, reduced, rhs) = (q.grasp, q.reduced, q.rhs);
         let model = match self.model.take() {
             Some(m) => m,
-            None => Self::build(reduced, &self.norms)?.0,
+            None => Self::highs_model(reduced, &self.norms)?.0,
         };
         let conclusive = |r: &Result<highs::SolvedModel, DistributeError>| {
             matches!(r, Ok(m) if matches!(
@@ -235,7 +220,7 @@ impl Backend for HighsModel {
             if conclusive(&solved) {
                 break;
             }
-            let mut fresh = Self::build(reduced, &self.norms)?.0;
+            let mut fresh = Self::highs_model(reduced, &self.norms)?.0;
             match attempt {
                 1 => fresh.set_option("presolve", "off"),
                 2 => fresh.set_option("solver", "ipm"),
@@ -265,7 +250,7 @@ impl Backend for HighsModel {
                     // `s` 2e-6 below the optimum (robustness soak, seed 87033; 7e-11 bought
                     // 4e-5, below the exact cone's optimum: seed 128188). Once more with
                     // tolerances 1e-10.
-                    let mut tight = Self::build(reduced, &self.norms)?.0;
+                    let mut tight = Self::highs_model(reduced, &self.norms)?.0;
                     tight.set_option("primal_feasibility_tolerance", 1e-10);
                     tight.set_option("dual_feasibility_tolerance", 1e-10);
                     if let Ok(again) = self.solve_with(tight, &rhs.values)
@@ -288,19 +273,15 @@ impl Backend for HighsModel {
                         past_limit: Some(lambda),
                     })
                 } else if r > ACCEPT_TOL || best.doubt > DOUBT_TOL {
-                    Err(failed(format!(
-                        "inaccurate vertex (residual {r:e}, s uncertain by {:e})",
-                        best.doubt
-                    )))
+                    Err(DistributeError::failed(
+                        HighsModel::NAME,
+                        format!(
+                            "inaccurate vertex (residual {r:e}, s uncertain by {:e})",
+                            best.doubt
+                        ),
+                    ))
                 } else {
-                    let forces = grasp.forces_from_lambda(&lambda);
-                    let s = forces.iter().map(|f| f[0]).sum();
-                    Ok(Decision::Balanced(Distribution {
-                        s,
-                        forces,
-                        counters,
-                        dual: None,
-                    }))
+                    Ok(Decision::balanced(grasp, &lambda, counters))
                 }
             }
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
@@ -312,7 +293,11 @@ impl Backend for HighsModel {
                     detail: format!("{status:?}"),
                 })
             }
-            other => self.undecided(reduced, &rhs.values, failed(format!("{other:?}"))),
+            other => self.undecided(
+                reduced,
+                &rhs.values,
+                DistributeError::failed(HighsModel::NAME, format!("{other:?}")),
+            ),
         };
         self.model = Some(Model::from(solved));
         result

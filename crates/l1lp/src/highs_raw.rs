@@ -37,13 +37,6 @@ impl std::fmt::Debug for HighsRaw {
     }
 }
 
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: "l1lp-highs-raw".to_string(),
-        detail: detail.into(),
-    }
-}
-
 impl HighsRaw {
     /// The comparator for `grasp`.
     pub fn new(grasp: Grasp) -> Self {
@@ -107,12 +100,15 @@ impl Distributor for HighsRaw {
                 .collect();
             pb.add_row(rhs..=rhs, &factors);
         }
-        let mut model = highs::Model::try_new(pb).map_err(|e| failed(format!("{e:?}")))?;
+        let mut model = highs::Model::try_new(pb)
+            .map_err(|e| DistributeError::failed("l1lp-highs-raw", format!("{e:?}")))?;
         model.make_quiet();
         model.set_sense(Sense::Minimise);
         model.set_option("primal_feasibility_tolerance", RAW_TOL);
         model.set_option("dual_feasibility_tolerance", RAW_TOL);
-        let solved = model.try_solve().map_err(|e| failed(format!("{e:?}")))?;
+        let solved = model
+            .try_solve()
+            .map_err(|e| DistributeError::failed("l1lp-highs-raw", format!("{e:?}")))?;
         let unbalanced = || {
             let y = solved.get_solution().dual_rows().to_vec();
             let u = Wrench::from_fn(|r, _| y.get(r).copied().unwrap_or(0.0) * self.scale[r]);
@@ -145,7 +141,10 @@ impl Distributor for HighsRaw {
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
                 Err(unbalanced())
             }
-            other => Err(failed(format!("HiGHS status {other:?}"))),
+            other => Err(DistributeError::failed(
+                "l1lp-highs-raw",
+                format!("HiGHS status {other:?}"),
+            )),
         }
     }
 }

@@ -20,7 +20,7 @@
 //! // The paper's flask at t = 0 on microlp: the same least s as the polar method, 15.693 N.
 //! let flask = sfc_scenarios::flask::scenario(1, Model::soft_linear(0.2, 0.4)?)?;
 //! let grasp = Grasp::new(flask.contacts, Linearization::new(10, 1)?)?;
-//! let d = sfc_l1lp::MicroLp::new(grasp).distribute(&flask.wrenches[0])?;
+//! let d = sfc_l1lp::MicroLp::new(grasp)?.distribute(&flask.wrenches[0])?;
 //! assert!((d.s - 15.693).abs() < 1e-3);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -73,7 +73,7 @@ pub fn backend_send(
     grasp: Grasp,
 ) -> Option<Result<Box<dyn Distributor + Send>, DistributeError>> {
     match name {
-        "microlp" => Some(Ok(Box::new(MicroLp::new(grasp)))),
+        "microlp" => Some(MicroLp::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>)),
         "clarabel" => {
             Some(Clarabel::new(grasp).map(|b| Box::new(b) as Box<dyn Distributor + Send>))
         }

@@ -19,19 +19,42 @@ pub enum Decision {
     },
 }
 
+impl Decision {
+    /// The forces of the optimal `lambda` by eq. (11), and their `s`.
+    pub fn balanced(grasp: &Grasp, lambda: &[f64], counters: Counters) -> Self {
+        let forces = grasp.forces_from_lambda(lambda);
+        let s = forces.iter().map(|f| f[0]).sum();
+        Decision::Balanced(Distribution {
+            s,
+            forces,
+            counters,
+            dual: None,
+        })
+    }
+}
+
 /// A general LP solver behind the l1lp method: the per-grasp model it builds once and solves
 /// once per wrench.
-pub trait Backend {
+pub trait Backend: Sized {
     /// The method's name (`l1lp-microlp`, ...), as reports print it.
     const NAME: &'static str;
-    /// `min 1^T lambda, rows lambda = rhs, lambda >= 0` for the unit right-hand side `rhs` of a
-    /// wrench (`rhs.norm` its length), `lambda` scaled back by it, forces by eq. (11).
-    fn decide(
-        &mut self,
-        grasp: &Grasp,
-        reduced: &Reduced,
-        rhs: &ReducedRhs,
-    ) -> Result<Decision, DistributeError>;
+    /// The model of `grasp`, built once from its reduced rows.
+    fn build(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError>;
+    /// `min 1^T lambda, rows lambda = rhs, lambda >= 0` for the unit right-hand side `q.rhs` of
+    /// a wrench (`rhs.norm` its length), `lambda` scaled back by it, forces by eq. (11).
+    fn decide(&mut self, q: Query<'_>) -> Result<Decision, DistributeError>;
+}
+
+/// What a backend decides on: the linearized grasp, its reduced rows, and one wrench's unit
+/// right-hand side in them.
+#[derive(Debug, Clone, Copy)]
+pub struct Query<'a> {
+    /// The linearized grasp.
+    pub grasp: &'a Grasp,
+    /// Its reduced rows.
+    pub reduced: &'a Reduced,
+    /// The wrench's right-hand side.
+    pub rhs: &'a ReducedRhs,
 }
 
 /// The direct 1-norm LP on the backend `B` (the dual of LP (24)): a [`Distributor`] that hands
@@ -44,31 +67,20 @@ pub struct L1lp<B> {
     backend: B,
 }
 
-impl<B> L1lp<B> {
-    /// The method on `grasp`, with its reduced rows and the backend built from them.
-    pub(crate) fn build<E>(
-        grasp: Grasp,
-        backend: impl FnOnce(&Grasp, &Reduced) -> Result<B, E>,
-    ) -> Result<Self, E> {
+impl<B: Backend> L1lp<B> {
+    /// The method on `grasp`, with its reduced rows and the backend built from them once.
+    pub fn new(grasp: Grasp) -> Result<Self, DistributeError> {
         let reduced = Reduced::new(&grasp);
-        let backend = backend(&grasp, &reduced)?;
+        let backend = B::build(&grasp, &reduced)?;
         Ok(L1lp {
             grasp,
             reduced,
             backend,
         })
     }
+}
 
-    /// [`L1lp::build`] for a backend whose construction cannot fail.
-    pub(crate) fn with(grasp: Grasp, backend: impl FnOnce(&Grasp, &Reduced) -> B) -> Self {
-        match Self::build(grasp, |g, r| {
-            Ok::<B, std::convert::Infallible>(backend(g, r))
-        }) {
-            Ok(m) => m,
-            Err(never) => match never {},
-        }
-    }
-
+impl<B> L1lp<B> {
     /// The linearized grasp.
     pub fn grasp(&self) -> &Grasp {
         &self.grasp
@@ -118,16 +130,21 @@ impl<B: Backend> Distributor for L1lp<B> {
                 dual: None,
             });
         }
-        match self.backend.decide(&self.grasp, &self.reduced, &rhs)? {
+        let q = Query {
+            grasp: &self.grasp,
+            reduced: &self.reduced,
+            rhs: &rhs,
+        };
+        match self.backend.decide(q)? {
             Decision::Balanced(d)
                 if d.s.is_finite() && d.forces.iter().flatten().all(|x| x.is_finite()) =>
             {
                 Ok(d)
             }
-            Decision::Balanced(_) => Err(DistributeError::Failed {
-                method: B::NAME.to_string(),
-                detail: "the solver returned a non-finite number".to_string(),
-            }),
+            Decision::Balanced(_) => Err(DistributeError::failed(
+                B::NAME,
+                "the solver returned a non-finite number",
+            )),
             Decision::Unbalanced { past_limit } => {
                 Err(self.unbalanced(w_ext, past_limit.as_deref(), B::NAME))
             }

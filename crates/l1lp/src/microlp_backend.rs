@@ -1,9 +1,9 @@
 //! The 1-norm LP on microlp, a pure-Rust simplex.
 
-use crate::method::{Backend, Decision, L1lp};
+use crate::method::{Backend, Decision, L1lp, Query};
 use crate::reduce::{ACCEPT_TOL, Reduced};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
-use sfc_core::{Counters, DistributeError, Distribution, Grasp, ReducedRhs};
+use sfc_core::{Counters, DistributeError, Grasp};
 
 /// Round-off entries of the reduced rows (below this fraction of the row's largest) are left out
 /// of the model: they only upset microlp's scaling.
@@ -27,40 +27,7 @@ pub struct MicroLpModel {
     unique: Vec<usize>,
 }
 
-impl MicroLp {
-    /// The method for `grasp`.
-    pub fn new(grasp: Grasp) -> Self {
-        L1lp::with(grasp, MicroLpModel::new)
-    }
-}
-
 impl MicroLpModel {
-    fn new(grasp: &Grasp, reduced: &Reduced) -> Self {
-        let sparse_rows = reduced
-            .rows
-            .iter()
-            .map(|row| {
-                let rmax = row.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-                row.iter()
-                    .enumerate()
-                    .filter(|(_, x)| x.abs() > DROP * rmax)
-                    .map(|(j, x)| (j, *x))
-                    .collect()
-            })
-            .collect();
-        let mut seen = std::collections::HashSet::new();
-        let unique = (0..grasp.len())
-            .filter(|&j| {
-                let key: Vec<u64> = reduced.rows.iter().map(|r| r[j].to_bits()).collect();
-                seen.insert(key)
-            })
-            .collect();
-        MicroLpModel {
-            sparse_rows,
-            unique,
-        }
-    }
-
     /// The 1-norm LP on `n` columns with unit-norm right-hand side `rhs`, variables added in
     /// `order`: `Ok(Some(lambda))`, `Ok(None)` if microlp was interrupted, or microlp's error.
     fn one_norm(
@@ -119,27 +86,45 @@ impl MicroLpModel {
                     .unwrap_or(f64::INFINITY),
             )),
             Err(microlp::Error::Unbounded) => Ok(None),
-            Err(e) => Err(failed(format!("LP (24): {e}"))),
+            Err(e) => Err(DistributeError::failed(
+                MicroLpModel::NAME,
+                format!("LP (24): {e}"),
+            )),
         }
-    }
-}
-
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: MicroLpModel::NAME.to_string(),
-        detail: detail.into(),
     }
 }
 
 impl Backend for MicroLpModel {
     const NAME: &'static str = "l1lp-microlp";
 
-    fn decide(
-        &mut self,
-        grasp: &Grasp,
-        reduced: &Reduced,
-        rhs: &ReducedRhs,
-    ) -> Result<Decision, DistributeError> {
+    fn build(grasp: &Grasp, reduced: &Reduced) -> Result<Self, DistributeError> {
+        let sparse_rows = reduced
+            .rows
+            .iter()
+            .map(|row| {
+                let rmax = row.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                row.iter()
+                    .enumerate()
+                    .filter(|(_, x)| x.abs() > DROP * rmax)
+                    .map(|(j, x)| (j, *x))
+                    .collect()
+            })
+            .collect();
+        let mut seen = std::collections::HashSet::new();
+        let unique = (0..grasp.len())
+            .filter(|&j| {
+                let key: Vec<u64> = reduced.rows.iter().map(|r| r[j].to_bits()).collect();
+                seen.insert(key)
+            })
+            .collect();
+        Ok(MicroLpModel {
+            sparse_rows,
+            unique,
+        })
+    }
+
+    fn decide(&mut self, q: Query<'_>) -> Result<Decision, DistributeError> {
+        let (grasp, reduced, rhs) = (q.grasp, q.reduced, q.rhs);
         // microlp's simplex fails on some degenerate models. Then the columns in reverse order
         // (which pivot differently), then its dual, LP (24) in six free variables, which decides
         // infeasibility (unbounded) when the 1-norm LP cannot.
@@ -171,12 +156,15 @@ impl Backend for MicroLpModel {
         }
         let Some(lambda) = lambda else {
             return match self.polar_form(reduced, &rhs.values) {
-                Ok(Some(s_unit)) if reduced.believable(s_unit) => Err(failed(format!(
-                    "feasible, but no lambda: {}",
-                    errors.join("; ")
-                ))),
+                Ok(Some(s_unit)) if reduced.believable(s_unit) => Err(DistributeError::failed(
+                    MicroLpModel::NAME,
+                    format!("feasible, but no lambda: {}", errors.join("; ")),
+                )),
                 Ok(_) => unbalanced,
-                Err(e) => Err(failed(format!("{}; {e}", errors.join("; ")))),
+                Err(e) => Err(DistributeError::failed(
+                    MicroLpModel::NAME,
+                    format!("{}; {e}", errors.join("; ")),
+                )),
             };
         };
         let Some(lambda) = lambda else {
@@ -192,13 +180,6 @@ impl Backend for MicroLpModel {
             });
         }
         let lambda: Vec<f64> = lambda.iter().map(|l| l.max(0.0) * rhs.norm).collect();
-        let forces = grasp.forces_from_lambda(&lambda);
-        let s = forces.iter().map(|f| f[0]).sum();
-        Ok(Decision::Balanced(Distribution {
-            s,
-            forces,
-            counters: Counters::default(),
-            dual: None,
-        }))
+        Ok(Decision::balanced(grasp, &lambda, Counters::default()))
     }
 }

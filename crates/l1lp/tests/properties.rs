@@ -51,7 +51,7 @@ proptest! {
         let g = grasp(seed, m, kind, j, k, shape);
         let w = Wrench::from([w[0], w[1], w[2], 40.0 * w[3], 40.0 * w[4], 40.0 * w[5]]) * scale;
         let p = Polar::new(g.clone()).distribute(&w);
-        let l = MicroLp::new(g.clone()).distribute(&w);
+        let l = MicroLp::new(g.clone()).expect("builds").distribute(&w);
         match (&p, &l) {
             (Ok(p), Ok(l)) => {
                 prop_assert!((p.s - l.s).abs() <= 1e-7 * p.s.max(l.s), "{} vs {}", p.s, l.s);

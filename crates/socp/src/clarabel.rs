@@ -12,10 +12,8 @@
 //! space, so a rank-deficient grasp (frictionless fingers on a sphere) poses no redundant rows.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
-    SecondOrderConeT, SolverStatus, SupportedConeT, ZeroConeT,
-};
+use clarabel::solver::{NonnegativeConeT, SecondOrderConeT, SupportedConeT, ZeroConeT};
+use sfc_clarabel::Solver;
 use sfc_core::{
     Contact, ContactForce, Counters, DistributeError, Distribution, Distributor, Model, RowSpace,
     Wrench,
@@ -26,6 +24,7 @@ use sfc_core::{
 pub const SOCP_TOL: f64 = 1e-10;
 
 /// The exact SOCP of one grasp on clarabel, as a [`Distributor`] (`socp --backend clarabel`).
+#[derive(Debug)]
 pub struct Clarabel {
     contacts: Vec<Contact>,
     /// The correction of clarabel's forces onto equilibrium.
@@ -33,35 +32,8 @@ pub struct Clarabel {
     /// Offset of contact `i`'s force in `x`; its dimension is the model's.
     offsets: Vec<usize>,
     space: RowSpace,
-    solver: Option<DefaultSolver<f64>>,
+    solver: Option<Solver>,
     b: Vec<f64>,
-}
-
-impl std::fmt::Debug for Clarabel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Clarabel")
-            .field("contacts", &self.contacts.len())
-            .finish()
-    }
-}
-
-fn failed(detail: impl Into<String>) -> DistributeError {
-    DistributeError::Failed {
-        method: "socp-clarabel".to_string(),
-        detail: detail.into(),
-    }
-}
-
-fn settings(tol: f64) -> DefaultSettings<f64> {
-    DefaultSettingsBuilder::default()
-        .verbose(false)
-        .presolve_enable(false)
-        .tol_gap_abs(tol)
-        .tol_gap_rel(tol)
-        .tol_feas(tol)
-        .max_iter(200)
-        .build()
-        .unwrap_or_default()
 }
 
 /// A sparse matrix built row block by row block: `(row, column, value)` triplets.
@@ -203,10 +175,13 @@ impl Clarabel {
         let p = CscMatrix::<f64>::zeros((nvar, nvar));
         let b = vec![0.0; a.rows];
         let solver = if r > 0 {
-            Some(
-                DefaultSolver::new(&p, &q, &amat, &b, &cones, settings(tol))
-                    .map_err(|e| failed(format!("{e:?}")))?,
-            )
+            Some(Solver::new(
+                (&p, &q),
+                (&amat, &b),
+                &cones,
+                tol,
+                "socp-clarabel",
+            )?)
         } else {
             None
         };
@@ -235,7 +210,7 @@ impl Clarabel {
     fn infeasible(&self, w_ext: &Wrench) -> DistributeError {
         let mut hints = vec![self.space.outside_ray(w_ext)];
         if let Some(solver) = &self.solver {
-            let y: Vec<f64> = solver.solution.z[..self.space.rank()].to_vec();
+            let y: Vec<f64> = solver.solution().z[..self.space.rank()].to_vec();
             let u = self.space.lift(&y);
             hints.extend([-u, u]);
         }
@@ -292,30 +267,11 @@ impl Clarabel {
             return Ok(None);
         };
         self.b[..rhs.len()].copy_from_slice(&rhs);
-        solver
-            .update_b(&self.b)
-            .map_err(|e| failed(format!("{e:?}")))?;
-        solver.solve();
-        let sol = &solver.solution;
-        let counters = Counters {
-            iterations: u64::from(sol.iterations),
-            ..Counters::default()
-        };
-        match sol.status {
-            // "Almost" solved: clarabel's reduced-accuracy stop (gap and residuals within
-            // about 1e-5); verify() still judges the answer.
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Ok(None);
-            }
-            SolverStatus::MaxIterations | SolverStatus::MaxTime => {
-                return Err(DistributeError::NotConverged {
-                    method: "socp-clarabel".to_string(),
-                    detail: format!("{:?}", sol.status),
-                });
-            }
-            other => return Err(failed(format!("{other:?}"))),
+        let (ended, counters) = solver.resolve(&self.b)?;
+        if ended == sfc_clarabel::Ended::Infeasible {
+            return Ok(None);
         }
+        let sol = solver.solution();
         let forces: Vec<ContactForce> = self
             .contacts
             .iter()

@@ -34,7 +34,9 @@ fn unproven_linearized_verdicts_are_proven_by_the_exact_cones() {
             matches!(alone, Err(DistributeError::Unproven { .. })),
             "seed {seed}: {alone:?}"
         );
-        let simplex = sfc_l1lp::MicroLp::new(g.clone()).distribute(&w);
+        let simplex = sfc_l1lp::MicroLp::new(g.clone())
+            .expect("builds")
+            .distribute(&w);
         assert!(
             matches!(simplex, Err(DistributeError::Unproven { .. })),
             "seed {seed}: {simplex:?}"
@@ -42,7 +44,10 @@ fn unproven_linearized_verdicts_are_proven_by_the_exact_cones() {
         // ... lent the exact proof, both do, with a certificate of the linearized cones.
         let mut polar = ExactProof::new(Polar::new(g.clone()), g.clone());
         proven(seed, i, polar.distribute(&w), &g);
-        let mut lp = ExactProof::new(sfc_l1lp::MicroLp::new(g.clone()), g.clone());
+        let mut lp = ExactProof::new(
+            sfc_l1lp::MicroLp::new(g.clone()).expect("builds"),
+            g.clone(),
+        );
         proven(seed, i, lp.distribute(&w), &g);
         assert_eq!(polar.name(), "polar");
         assert_eq!(lp.name(), "l1lp-microlp");
@@ -90,7 +95,9 @@ fn short_rays_beside_long_columns_are_pushed_into_the_polar_set() {
         proven(
             seed,
             i,
-            sfc_l1lp::MicroLp::new(g.clone()).distribute(&w),
+            sfc_l1lp::MicroLp::new(g.clone())
+                .expect("builds")
+                .distribute(&w),
             &g,
         );
     }

@@ -95,7 +95,7 @@ proptest! {
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid grasp");
         let mut polar = Polar::new(g.clone());
         let mut lp = Clarabel::new(g.clone()).expect("clarabel builds");
-        let mut simplex = MicroLp::new(g.clone());
+        let mut simplex = MicroLp::new(g.clone()).expect("builds");
         let mut socp = Native::new(case.contacts.clone());
         for (i, w) in case.wrenches.iter().enumerate() {
             let p = s_of(&case.contacts, Some(&g), w, polar.distribute(w));
@@ -172,7 +172,7 @@ fn regression_seeds_775055338_295061857_992212942_179_1329_3139() {
         let g = Grasp::new(case.contacts.clone(), case.lin).expect("valid");
         let mut polar = Polar::new(g.clone());
         let mut lp = Clarabel::new(g.clone()).expect("builds");
-        let mut simplex = MicroLp::new(g.clone());
+        let mut simplex = MicroLp::new(g.clone()).expect("builds");
         for w in &case.wrenches {
             let p = s_of(&case.contacts, Some(&g), w, polar.distribute(w)).expect("polar answers");
             let l = s_of(&case.contacts, Some(&g), w, lp.distribute(w)).expect("clarabel answers");

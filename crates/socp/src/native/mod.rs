@@ -353,10 +353,7 @@ impl Native {
 }
 
 fn failed(detail: &str) -> DistributeError {
-    DistributeError::Failed {
-        method: "socp".to_string(),
-        detail: detail.to_string(),
-    }
+    DistributeError::failed("socp", detail)
 }
 
 impl Distributor for Native {
