@@ -239,7 +239,29 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
          | `q1-error-vs-edges.{{svg,png}}` | per (J, K) cell, the p95 Q1 error against edges per contact, the stand-ins marked |\n"
     );
 
-    // 1. The paper's example.
+    o.push_str(&paper_example(study));
+    o.push_str(&scaling_slopes(study));
+    o.push_str(&step4_rates(study));
+    o.push_str(&front_section(study));
+    o.push_str(&recommendation_section(study));
+    o.push_str(&certificate_tightness(study));
+    o.push_str(&q1_section(study));
+    o.push_str(&exact_section(study));
+    checks(&mut o, study, true);
+    let _ = writeln!(
+        o,
+        "\n## What the numbers mean\n\n\
+         - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as docs/equations.md states) in both soft models; \
+         random families per model (point, soft-linear, soft-elliptic) on a sphere, a cylinder and a box, seeded, \
+         kept only if force-closure with the coarsest cones (J = 3, K = 1); random wrenches (forces to 2 N, moments to 80 N mm).\n\
+         - `primitive_wrenches` is the median ml over a set's grasps (random families mix m = 3..20).\n{MEANING}"
+    );
+    o
+}
+
+/// Section 1: the paper's `J = 10, K = 1` on the flask, and every method on the same example.
+fn paper_example(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(o, "## 1. The paper's J = 10, K = 1 on the flask\n");
     let _ = writeln!(
         o,
@@ -264,8 +286,12 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
     );
     o.push_str(&headline(study));
     o.push('\n');
+    o
+}
 
-    // 2. Scaling.
+/// Section 2: the fitted slopes of time per solve in `ml`, and the warm start against the cold one.
+fn scaling_slopes(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## 2. Is the cost O(ml)? Fitted slopes of time per solve in ml\n\n\
@@ -317,8 +343,12 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
     }
     o.push_str(&warm_against_cold(study));
     o.push('\n');
+    o
+}
 
-    // 3. Step 4.
+/// Section 3: how often the paper's Step 4 (eq. 20) needed the correction.
+fn step4_rates(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## 3. How often the paper's Step 4 needed the correction\n\n\
@@ -363,8 +393,12 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
         );
     }
     o.push('\n');
+    o
+}
 
-    // 4. MuJoCo and GraspIt against the Pareto front.
+/// Section 4: MuJoCo's and GraspIt!'s linearizations against the Pareto front.
+fn front_section(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## 4. MuJoCo's and GraspIt!'s linearizations against the Pareto front\n\n\
@@ -372,13 +406,21 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
     );
     o.push_str(&against_front(study, |s| s == "random"));
     o.push('\n');
+    o
+}
 
-    // 5. Recommendations.
+/// Section 5: the recommended `(J, K)` per tolerance.
+fn recommendation_section(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(o, "## 5. Recommended (J, K) per tolerance\n");
     o.push_str(&recommendations(study, |_| true));
     o.push('\n');
+    o
+}
 
-    // 6. The certificate.
+/// Section 6: the certified gap against the true excess.
+fn certificate_tightness(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## 6. How tight is the certificate? Certified gap against true excess\n\n\
@@ -426,32 +468,30 @@ pub fn readme(study: &Study, prov: &Provenance) -> String {
         }
     }
     o.push('\n');
+    o
+}
 
-    // 7. Q1.
+/// Section 7: Ferrari and Canny's Q1 for soft fingers.
+fn q1_section(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## 7. Grasp quality: Ferrari and Canny's Q1 for soft fingers\n"
     );
     o.push_str(&q1_findings(study, |_| true));
     o.push('\n');
+    o
+}
 
-    // The exact reference.
+/// The exact reference against clarabel, and where linearizing stops paying.
+fn exact_section(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "## The exact reference: native against clarabel, and where linearizing stops paying\n"
     );
     o.push_str(&exact_against_linearized(study, |_| true));
     o.push('\n');
-
-    checks(&mut o, study, true);
-    let _ = writeln!(
-        o,
-        "\n## What the numbers mean\n\n\
-         - Scenarios: the flask (the paper's section 4, mu = 0.2, mu_s = 0.4 mm, inertia as docs/equations.md states) in both soft models; \
-         random families per model (point, soft-linear, soft-elliptic) on a sphere, a cylinder and a box, seeded, \
-         kept only if force-closure with the coarsest cones (J = 3, K = 1); random wrenches (forces to 2 N, moments to 80 N mm).\n\
-         - `primitive_wrenches` is the median ml over a set's grasps (random families mix m = 3..20).\n{MEANING}"
-    );
     o
 }
 
@@ -654,6 +694,15 @@ fn q1_findings(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
             s.scenario, s.model, s.q1_bracketed, s.q1_not_closure, s.q1_failures
         );
     }
+    o.push_str(&q1_needs(study, &scenario));
+    o.push_str(&q1_paper_cell(study, &scenario));
+    o.push_str(&q1_standins(study, &scenario));
+    o
+}
+
+/// Which `(J, K)` each tolerance needs on Q1 (`recommend.csv`, `judged_by = q1`).
+fn q1_needs(study: &Study, scenario: &impl Fn(&str) -> bool) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "\nThe cheapest cell (fewest edges per contact, ties by the time of one Q1) whose p95 Q1 \
@@ -692,6 +741,12 @@ fn q1_findings(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
             .collect();
         let _ = writeln!(o, "- {sc}, {model}: Q1 {}.", needs.join("; "));
     }
+    o
+}
+
+/// The Q1 error of the paper's `J = 10, K = 1` (polar rows of `sweep.csv`).
+fn q1_paper_cell(study: &Study, scenario: &impl Fn(&str) -> bool) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "\nThe paper's J = 10, K = 1 (polar rows of `sweep.csv`):\n\n\
@@ -717,6 +772,12 @@ fn q1_findings(study: &Study, scenario: impl Fn(&str) -> bool) -> String {
             us(r.q1_time_median_ns)
         );
     }
+    o
+}
+
+/// The field's stand-ins for the soft finger against the exact soft-finger Q1.
+fn q1_standins(study: &Study, scenario: &impl Fn(&str) -> bool) -> String {
+    let mut o = String::new();
     let standins: Vec<_> = study
         .q1_standins
         .iter()
@@ -904,6 +965,37 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
             crate::trajectory_chart(&t.scenario),
         );
     }
+    o.push_str(&user_sets(study));
+    let all = |_: &str| true;
+    let _ = writeln!(o, "\n## Recommended (J, K) per tolerance\n");
+    o.push_str(&recommendations(study, all));
+    let _ = writeln!(
+        o,
+        "\n## Where linearizing stops paying: the exact answer against the linearized one\n"
+    );
+    o.push_str(&exact_against_linearized(study, all));
+    let _ = writeln!(
+        o,
+        "\n## MuJoCo's and GraspIt!'s linearizations against the Pareto front\n\nPolar method, per set."
+    );
+    o.push_str(&against_front(study, all));
+    let _ = writeln!(o, "\n## Grasp quality: Ferrari and Canny's Q1\n");
+    o.push_str(&q1_findings(study, all));
+    o.push_str(&user_trajectories(study));
+    checks(&mut o, study, false);
+    let _ = writeln!(
+        o,
+        "\n## What the numbers mean\n\n\
+         - A set is one file: its grasps (one, or one per line of a JSON Lines file) and their wrenches. \
+         A set that mixes friction models is `mixed`; its grid is that of its widest model, and `edges_per_contact` is that model's.\n\
+         - `primitive_wrenches` is the median ml over a set's grasps, each contact counted with its own model's edges.\n{MEANING}"
+    );
+    o
+}
+
+/// A user's sets: what each holds and what the exact cones made of it.
+fn user_sets(study: &Study) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "\n## The sets\n\n\
@@ -928,54 +1020,38 @@ pub fn user_readme(study: &Study, prov: &Provenance) -> String {
             s.exact_failures
         );
     }
-    let all = |_: &str| true;
-    let _ = writeln!(o, "\n## Recommended (J, K) per tolerance\n");
-    o.push_str(&recommendations(study, all));
+    o
+}
+
+/// The forces along a user's trajectories at the recommended cell against the exact answer.
+fn user_trajectories(study: &Study) -> String {
+    let mut o = String::new();
+    if study.trajectories.is_empty() {
+        return o;
+    }
     let _ = writeln!(
         o,
-        "\n## Where linearizing stops paying: the exact answer against the linearized one\n"
+        "\n## The forces along the trajectories\n\n\
+         The polar method at the cell recommended for a tolerance of {} (the next looser one if \
+         none meets it; the most accurate cell of the grid if none meets any), against the exact \
+         answer, at every point:\n\n\
+         | set | cell | for tolerance | points | largest s / s_exact - 1 | points left out (an answer failed verify) |\n|---|---|---|---|---|---|",
+        sfc_study::trajectory::DRAWN_TOLERANCE
     );
-    o.push_str(&exact_against_linearized(study, all));
-    let _ = writeln!(
-        o,
-        "\n## MuJoCo's and GraspIt!'s linearizations against the Pareto front\n\nPolar method, per set."
-    );
-    o.push_str(&against_front(study, all));
-    let _ = writeln!(o, "\n## Grasp quality: Ferrari and Canny's Q1\n");
-    o.push_str(&q1_findings(study, all));
-    if !study.trajectories.is_empty() {
+    for t in &study.trajectories {
+        let both = compared(t);
         let _ = writeln!(
             o,
-            "\n## The forces along the trajectories\n\n\
-             The polar method at the cell recommended for a tolerance of {} (the next looser one if \
-             none meets it; the most accurate cell of the grid if none meets any), against the exact \
-             answer, at every point:\n\n\
-             | set | cell | for tolerance | points | largest s / s_exact - 1 | points left out (an answer failed verify) |\n|---|---|---|---|---|---|",
-            sfc_study::trajectory::DRAWN_TOLERANCE
+            "| {} | {} | {} | {} | {} | {} |",
+            t.scenario,
+            trajectory_cell(t),
+            t.tolerance
+                .map_or("none met".to_string(), |v| v.to_string()),
+            both.len(),
+            pct(largest_excess(&both)),
+            t.failures
         );
-        for t in &study.trajectories {
-            let both = compared(t);
-            let _ = writeln!(
-                o,
-                "| {} | {} | {} | {} | {} | {} |",
-                t.scenario,
-                trajectory_cell(t),
-                t.tolerance
-                    .map_or("none met".to_string(), |v| v.to_string()),
-                both.len(),
-                pct(largest_excess(&both)),
-                t.failures
-            );
-        }
     }
-    checks(&mut o, study, false);
-    let _ = writeln!(
-        o,
-        "\n## What the numbers mean\n\n\
-         - A set is one file: its grasps (one, or one per line of a JSON Lines file) and their wrenches. \
-         A set that mixes friction models is `mixed`; its grid is that of its widest model, and `edges_per_contact` is that model's.\n\
-         - `primitive_wrenches` is the median ml over a set's grasps, each contact counted with its own model's edges.\n{MEANING}"
-    );
     o
 }
 
@@ -1072,3 +1148,6 @@ fn statuses(sweep: &[sfc_study::sweep::SweepRow]) -> String {
         list.join("; ")
     )
 }
+
+#[cfg(test)]
+mod tests;

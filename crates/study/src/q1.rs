@@ -176,7 +176,7 @@ impl Standin {
 
 /// One row of `reports/q1-standins.csv`: a stand-in's Q1 against the exact soft-finger Q1 of
 /// the same grasps.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct StandinRow {
     /// The set.
     pub scenario: String,

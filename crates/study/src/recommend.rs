@@ -6,7 +6,7 @@ use crate::sweep::SweepRow;
 pub const TOLERANCES: [f64; 3] = [0.1, 0.01, 0.001];
 
 /// One row of `reports/recommend.csv`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct RecommendRow {
     /// `flask` or `random`.
     pub scenario: String,

@@ -12,7 +12,7 @@ use sfc_scenarios::scaling::{self, ScalingCase};
 
 /// One row of `reports/scaling.csv`: one method at one point, with the slope fitted over its
 /// series (the same on every row of the series).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ScalingRow {
     /// The method.
     pub method: String,

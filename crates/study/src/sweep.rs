@@ -103,7 +103,7 @@ pub fn exact(set: &Set) -> Exact {
 }
 
 /// What a set holds and what the exact cones made of it (a user's study reports it per file).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct SetSummary {
     /// The set's name.
     pub scenario: String,
@@ -165,7 +165,7 @@ impl SetSummary {
 
 /// The native exact solver against clarabel (at `1e-12`) on a sample of a set: the study's
 /// reference checked by an independent conic solver.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct CrossCheck {
     /// `flask` or `random`.
     pub scenario: String,
@@ -264,7 +264,7 @@ fn judge(contacts: &[Contact], w: &Wrench, r: Result<Distribution, DistributeErr
 
 /// One row of `reports/sweep.csv`. Empty (`None`) where a column does not apply: no `J`, `K` or
 /// excess for the SOCP (it is the reference), no excess where no wrench could be compared.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct SweepRow {
     /// `flask` or `random`.
     pub scenario: String,
