@@ -1,6 +1,7 @@
 //! The crate graph as ARCHITECTURE.md states it ("Invariants"): the core depends on no other crate
 //! of the workspace; the three methods are independent of each other, except that the exact
-//! solver seeds its active set with the polar method's LP (`sfc_polar::lp`); the quality crate
+//! solver seeds its active set with the polar method's LP (`sfc_polar::lp`); l1lp and socp reach
+//! clarabel through `sfc-clarabel`, which depends on the core alone; the quality crate
 //! uses the polar method's LP too; only the study, the report, the command line, the Python
 //! package and the benches gather the methods. Read from `cargo metadata`, normal dependencies
 //! only (tests may use any crate as an independent check).
@@ -13,8 +14,9 @@ const RULE: &[(&str, &[&str])] = &[
     ("sfc-core", &[]),
     ("sfc-scenarios", &["sfc-core"]),
     ("sfc-polar", &["sfc-core"]),
-    ("sfc-l1lp", &["sfc-core"]),
-    ("sfc-socp", &["sfc-core", "sfc-polar"]),
+    ("sfc-clarabel", &["sfc-core"]),
+    ("sfc-l1lp", &["sfc-core", "sfc-clarabel"]),
+    ("sfc-socp", &["sfc-core", "sfc-clarabel", "sfc-polar"]),
     ("sfc-quality", &["sfc-core", "sfc-polar"]),
     (
         "sfc-study",
