@@ -301,6 +301,8 @@ fn wrenches_that_cannot_be_balanced_are_proven_where_the_iterate_drifts() {
         (57486, 2),
         (1019101, 1),
         (34966, 1),
+        // Coplanar: the first box's solve ends on neither, a larger box proves it.
+        (49811, 2),
     ];
     for (seed, wrench) in drifting {
         let case = sfc_scenarios::hard::case(seed).expect("the case");

@@ -33,9 +33,10 @@ impl Native {
     /// limit), back in the original units (`u = D x` has the loads of `y`, and `-w_ext^T u =
     /// scale c^T y`) and scaled onto the exact polar set, else (given or not) the core's own
     /// evidence, the ray of the circumscribed cones; then the point of the bounded problem
-    /// ([`Native::bounded_point`]) in boxes grown by what each one's optimum lacks of the limit,
-    /// until the objective stops growing with the box (the polar set is bounded in the
-    /// objective's direction: the wrench can be balanced).
+    /// ([`Native::bounded_point`]) in boxes grown by what each one's optimum lacks of the limit
+    /// (by `box_margin` after a box whose solve ends on neither), until the objective stops
+    /// growing with the box (the polar set is bounded in the objective's direction: the wrench
+    /// can be balanced).
     pub(super) fn prove(&self, w_ext: &Wrench, y: Option<&V6>, p: &Problem) -> Option<Wrench> {
         let hint = y.map(|y| self.original_units(y));
         if let Some(u) = sfc_core::exact_certificate(&self.contacts, w_ext, hint.as_slice()) {
@@ -56,6 +57,9 @@ impl Native {
                     size *= (s.box_margin * s.box_reach / q).max(4.0);
                     last = q;
                 }
+                // A box whose solve ends on neither (its iterate rounding onto the boundary of
+                // a box too small for the polar set's far part) is followed by a larger one.
+                None => size *= s.box_margin,
                 _ => break,
             }
         }
