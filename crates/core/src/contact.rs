@@ -51,6 +51,20 @@ fn positive(field: &'static str, value: f64) -> Result<f64, CoreError> {
     }
 }
 
+/// `sqrt(a^2 + b^2)`, as `f64::hypot` gives it to within an ulp or two, without its cost: the
+/// squares are summed directly where they can neither overflow nor underflow (both below 1e150
+/// and the larger above 1e-150), and `hypot` takes the rest.
+#[inline]
+pub(crate) fn norm2(a: f64, b: f64) -> f64 {
+    let (x, y) = (a.abs(), b.abs());
+    let (big, small) = if x >= y { (x, y) } else { (y, x) };
+    if big < 1e150 && (big > 1e-150 || big == 0.0) && small.is_finite() {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
 impl Model {
     /// A hard finger with friction `mu > 0`.
     pub fn point(mu: f64) -> Result<Self, CoreError> {
@@ -137,12 +151,12 @@ impl Model {
     /// positive when `f_o`, `f_t` or `f_s` is not zero).
     pub fn cone_margin(&self, f: &ContactForce) -> f64 {
         let [f_n, f_o, f_t, f_s] = *f;
-        let tangential = f_o.hypot(f_t);
+        let tangential = norm2(f_o, f_t);
         let (core, foreign) = match *self {
             Model::Frictionless => (f_n, f_o.abs() + f_t.abs() + f_s.abs()),
             Model::Point { mu } => (f_n - tangential / mu, f_s.abs()),
             Model::SoftLinear { mu, mu_s } => (f_n - tangential / mu - f_s.abs() / mu_s, 0.0),
-            Model::SoftElliptic { mu, mu_s } => (f_n - (tangential / mu).hypot(f_s / mu_s), 0.0),
+            Model::SoftElliptic { mu, mu_s } => (f_n - norm2(tangential / mu, f_s / mu_s), 0.0),
         };
         if foreign > 0.0 {
             core.min(-foreign)
@@ -162,12 +176,12 @@ impl Model {
     /// - frictionless: `h = 0`.
     pub fn polar_load(&self, g: &[f64; 4]) -> f64 {
         let [g_n, g_o, g_t, g_s] = *g;
-        let tangential = g_o.hypot(g_t);
+        let tangential = norm2(g_o, g_t);
         g_n + match *self {
             Model::Frictionless => 0.0,
             Model::Point { mu } => mu * tangential,
             Model::SoftLinear { mu, mu_s } => (mu * tangential).max(mu_s * g_s.abs()),
-            Model::SoftElliptic { mu, mu_s } => (mu * tangential).hypot(mu_s * g_s),
+            Model::SoftElliptic { mu, mu_s } => norm2(mu * tangential, mu_s * g_s),
         }
     }
 
@@ -261,13 +275,30 @@ impl Model {
 ///
 /// Built once by [`Contact::new`], which validates every number and orthonormalizes the frame, so
 /// the rest of the workspace never sees a degenerate contact.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Contact {
     position: Vec3,
     normal: Vec3,
     o: Vec3,
     t: Vec3,
     model: Model,
+    /// The length of the normal as given (the frame's derivatives need it).
+    normal_length: f64,
+    /// The unit direction `o` was made orthogonal to the normal from: the tangent as given,
+    /// or the chosen coordinate axis.
+    tangent_dir: Vec3,
+}
+
+/// Two contacts are equal when they are the same contact: position, frame and model (not the
+/// lengths the normal and tangent were given with).
+impl PartialEq for Contact {
+    fn eq(&self, other: &Self) -> bool {
+        self.position == other.position
+            && self.normal == other.normal
+            && self.o == other.o
+            && self.t == other.t
+            && self.model == other.model
+    }
 }
 
 fn finite3(field: &'static str, v: &Vec3) -> Result<(), CoreError> {
@@ -306,24 +337,23 @@ impl Contact {
         finite3("normal", &normal)?;
         model.validate()?;
         let n = normalized(&normal).ok_or(CoreError::ZeroVector { field: "normal" })?;
-        let o = match tangent {
+        let dir = match tangent {
             Some(tangent) => {
                 finite3("tangent", &tangent)?;
-                let dir = normalized(&tangent).ok_or(CoreError::ZeroVector { field: "tangent" })?;
-                let orth = dir - n * n.dot(&dir);
-                if orth.norm() < 1e-9 {
-                    return Err(CoreError::ParallelTangent);
-                }
-                orth.normalize()
+                normalized(&tangent).ok_or(CoreError::ZeroVector { field: "tangent" })?
             }
             None => {
                 let axis = (0..3)
                     .min_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
                     .unwrap_or(0);
-                let e = Vec3::ith(axis, 1.0);
-                (e - n * n.dot(&e)).normalize()
+                Vec3::ith(axis, 1.0)
             }
         };
+        let orth = dir - n * n.dot(&dir);
+        if tangent.is_some() && orth.norm() < 1e-9 {
+            return Err(CoreError::ParallelTangent);
+        }
+        let o = orth.normalize();
         let t = n.cross(&o);
         Ok(Contact {
             position,
@@ -331,6 +361,8 @@ impl Contact {
             o,
             t,
             model,
+            normal_length: normal.norm(),
+            tangent_dir: dir,
         })
     }
 
@@ -341,6 +373,22 @@ impl Contact {
             model,
             ..self.clone()
         })
+    }
+
+    /// The derivative with respect to the normal as given (the vector before it was normalized,
+    /// the tangent held as given) of a function of the frame whose derivatives with respect to
+    /// its unit vectors `n`, `o`, `t`, each taken as free, are `a_n`, `a_o`, `a_t`. With
+    /// `n = v / |v|`, `o` the unit part of the tangent's direction `d` orthogonal to `n` and
+    /// `t = n x o`: `dt = dn x o + n x do` moves `a_t` onto the other two; `do` is
+    /// `(I - o o^T) / |d - n (n . d)|` times `-(n . d) dn - n (d . dn)`; and `dn = (I - n n^T) dv
+    /// / |v|`, so the result lies in the plane orthogonal to `n`.
+    pub fn normal_chain(&self, a_n: &Vec3, a_o: &Vec3, a_t: &Vec3) -> Vec3 {
+        let (n, o, dir) = (&self.normal, &self.o, &self.tangent_dir);
+        let orth = (dir - n * n.dot(dir)).norm();
+        let b_o = a_o + a_t.cross(n);
+        let c = (b_o - o * o.dot(&b_o)) / orth;
+        let d_n = a_n + o.cross(a_t) - c * n.dot(dir) - dir * c.dot(n);
+        (d_n - n * n.dot(&d_n)) / self.normal_length
     }
 
     /// The contact point `r_i` in the object frame (mm).

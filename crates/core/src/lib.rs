@@ -29,6 +29,7 @@ mod certificate;
 mod contact;
 mod distribution;
 mod error;
+pub mod gradient;
 mod grasp;
 mod linearization;
 mod nnls;

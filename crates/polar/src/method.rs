@@ -548,9 +548,11 @@ impl Distributor for Polar {
         } else {
             1.0
         };
-        // Step 5: forces by eq. (11); s by eq. (17).
+        // Step 5: forces by eq. (11); s by eq. (17). The dual point is the LP's `u_b` in the
+        // wrench's dual units.
         let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());
         let s = forces.iter().map(|f| f[0]).sum();
+        let (u, scale) = (self.lp.u(), self.lp.scale());
         Ok(Distribution {
             s,
             forces,
@@ -559,7 +561,7 @@ impl Distributor for Polar {
                 iterations: 0,
                 step4_corrections: u64::from(corrected),
             },
-            dual: None,
+            dual: Some(Wrench::from_fn(|i, _| scale[i] * u[i])),
         })
     }
 }

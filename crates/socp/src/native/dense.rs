@@ -32,6 +32,26 @@ pub(super) fn solve_in_place(
     n: usize,
     threshold: f64,
 ) -> bool {
+    // One copy of the elimination per size, each with its loop bounds known to the compiler.
+    macro_rules! sized {
+        ($($k:literal)*) => {
+            match n {
+                $($k => eliminate(m, b, $k, threshold),)*
+                _ => eliminate(m, b, n, threshold),
+            }
+        };
+    }
+    sized!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18)
+}
+
+/// [`solve_in_place`]'s elimination and back substitution.
+#[inline(always)]
+fn eliminate(
+    m: &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    b: &mut [f64; MAX_UNKNOWNS],
+    n: usize,
+    threshold: f64,
+) -> bool {
     let mut inverse = [0.0; MAX_UNKNOWNS];
     for k in 0..n {
         let mut p = k;

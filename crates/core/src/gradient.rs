@@ -1,0 +1,158 @@
+//! How an optimum's `s` changes with the grasp: the envelope theorem on the optimum's forces and
+//! dual point, in closed form (docs/equations.md, "Gradients").
+//!
+//! At an optimum, `s = sum_i f_n,i` with `sum_i G_i f_i + w_ext = 0` and `f_i` in its cone, and
+//! `u` the maximizer of LP (24) (`-w_ext^T u`, every load at most 1). The Lagrangian `sum_i f_n,i
+//! - u^T (sum_i G_i f_i + w_ext)` is stationary in the forces, so a parameter `theta` of the
+//! grasp moves `s` by `-u^T (sum_i dG_i/dtheta f_i + dw_ext/dtheta)`, the forces and `u` held.
+//! Where the optimum is unique and strictly complementary this is the derivative; elsewhere it
+//! is one subgradient ([`degenerate_linearized`], [`degenerate_exact`]).
+
+use crate::{Contact, ContactForce, Grasp, Model, Vec3, Wrench};
+
+/// The derivative of `s` with respect to each field of a scenario file, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gradient {
+    /// `ds / dw_ext = -u`.
+    pub wrench: [f64; 6],
+    /// `ds / dr_i = u_m x F_i`, `F_i` the contact's force in the object frame.
+    pub position: Vec<[f64; 3]>,
+    /// `ds / dv_i` for the normal `v_i` as given ([`Contact::normal_chain`]): orthogonal to it.
+    pub normal: Vec<[f64; 3]>,
+    /// `ds / dmu_i = -(f_o g_o + f_t g_t) / mu_i` (`g = G_i^T u`); `None` where the model has no
+    /// `mu`.
+    pub mu: Vec<Option<f64>>,
+    /// `ds / dmu_s,i = -f_s g_s / mu_s,i`; `None` where the model has no `mu_s`.
+    pub mu_s: Vec<Option<f64>>,
+}
+
+/// The gradient of the optimum whose forces are `forces` (each contact's `[f_n, f_o, f_t, f_s]`)
+/// and whose dual point is `u` (N^-1, (N mm)^-1). The same closed forms hold for the linearized
+/// and the exact cones: both scale their tangential edges with `mu` and their spin edges with
+/// `mu_s` (eq. 9, 10), so `f_o / mu`, `f_t / mu` and `f_s / mu_s` stay fixed as they change.
+pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gradient {
+    let uf = Vec3::new(u[0], u[1], u[2]);
+    let um = Vec3::new(u[3], u[4], u[5]);
+    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+    let mut g = Gradient {
+        wrench: std::array::from_fn(|i| -u[i]),
+        position: Vec::with_capacity(contacts.len()),
+        normal: Vec::with_capacity(contacts.len()),
+        mu: Vec::with_capacity(contacts.len()),
+        mu_s: Vec::with_capacity(contacts.len()),
+    };
+    for (c, f) in contacts.iter().zip(forces) {
+        let [f_n, f_o, f_t, f_s] = *f;
+        let world = c.normal() * f_n + c.o() * f_o + c.t() * f_t;
+        g.position.push(um.cross(&world).into());
+        // d(u^T G f)/dd for a frame vector d carrying the force component x: x (u_f + u_m x r),
+        // and the spin's f_s u_m on the normal.
+        let v = uf + um.cross(c.position());
+        let a_n = -(v * f_n + um * f_s);
+        let (a_o, a_t) = (-(v * f_o), -(v * f_t));
+        g.normal.push(c.normal_chain(&a_n, &a_o, &a_t).into());
+        let d = c.dual(&uv);
+        let (mu, mu_s) = match *c.model() {
+            Model::Frictionless => (None, None),
+            Model::Point { mu } => (Some(mu), None),
+            Model::SoftLinear { mu, mu_s } | Model::SoftElliptic { mu, mu_s } => {
+                (Some(mu), Some(mu_s))
+            }
+        };
+        g.mu.push(mu.map(|mu| -(f_o * d[1] + f_t * d[2]) / mu));
+        g.mu_s.push(mu_s.map(|mu_s| -(f_s * d[3]) / mu_s));
+    }
+    g
+}
+
+/// Whether the optimum of LP (24) at `u` on the linearized `grasp` is degenerate, so that the
+/// gradient is only a subgradient: it is unique and strictly complementary exactly when six
+/// primitive wrenches are tight at `u` (`w_j^T u >= 1 - tight`), they are independent, and the
+/// forces they carry, `W_T lambda = -w_ext`, are all positive (above `tight` of the largest).
+pub fn degenerate_linearized(grasp: &Grasp, w_ext: &Wrench, u: &Wrench, tight: f64) -> bool {
+    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+    let cols: Vec<&[f64; 6]> = grasp
+        .columns()
+        .iter()
+        .filter(|w| (0..6).map(|i| w[i] * uv[i]).sum::<f64>() >= 1.0 - tight)
+        .collect();
+    if cols.len() != 6 {
+        return true;
+    }
+    let l = crate::characteristic_length(grasp.contacts());
+    let d = |i: usize| if i < 3 { 1.0 } else { 1.0 / l };
+    let m = nalgebra::Matrix6::from_fn(|i, j| cols[j][i] * d(i));
+    let svd = m.svd(false, false);
+    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
+    if smin.is_nan() || smin <= 1e-10 * smax {
+        return true;
+    }
+    let rhs = nalgebra::Vector6::from_fn(|i, _| -w_ext[i] * d(i));
+    match m.lu().solve(&rhs) {
+        Some(lambda) => {
+            let top = lambda.amax();
+            top.is_nan() || top <= 0.0 || lambda.iter().any(|&x| x.is_nan() || x <= tight * top)
+        }
+        None => true,
+    }
+}
+
+/// Whether the optimum at `u` with `forces` in the exact cones is degenerate, so that the
+/// gradient is only a subgradient: some contact is tight at `u` (load at least `1 - tight`) but
+/// carries no force (below `tight` of `s`), which breaks strict complementarity; or the tight
+/// contacts do not pin the optimum: their constraint directions (one per sliding contact, its
+/// force's direction `G_i f_i / f_n`; every column of `G_i` the model uses for one that sticks,
+/// strictly inside its cone) are dependent, so the forces are not unique, or they span fewer
+/// than six directions and no sliding contact's curved section makes up the rest, so `u` is
+/// not unique.
+pub fn degenerate_exact(
+    contacts: &[Contact],
+    forces: &[ContactForce],
+    u: &Wrench,
+    tight: f64,
+) -> bool {
+    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
+    let s: f64 = forces.iter().map(|f| f[0]).sum();
+    let mut dirs: Vec<[f64; 6]> = Vec::new();
+    let mut curved = 0usize;
+    let l = crate::characteristic_length(contacts);
+    let scaled = |w: nalgebra::Vector6<f64>| -> [f64; 6] {
+        std::array::from_fn(|i| if i < 3 { w[i] } else { w[i] / l })
+    };
+    for (c, f) in contacts.iter().zip(forces) {
+        let load = c.model().polar_load(&c.dual(&uv));
+        let carries = f[0] > tight * s;
+        if load >= 1.0 - tight && !carries {
+            return true;
+        }
+        if !carries {
+            continue;
+        }
+        let g = c.grasp_matrix();
+        let dim = c.model().dim();
+        if c.model().cone_margin(f) > tight * f[0] && dim > 1 {
+            for k in 0..dim {
+                dirs.push(scaled(g.column(k).into_owned()));
+            }
+        } else {
+            let fv = nalgebra::Vector4::new(f[0], f[1], f[2], f[3]) / f[0];
+            dirs.push(scaled(g * fv));
+            curved += match c.model() {
+                Model::Point { .. } => 1,
+                Model::SoftElliptic { .. } => 2,
+                // The friction circle is curved, the spin's half-planes are not.
+                Model::SoftLinear { mu_s, .. } if f[3].abs() < (1.0 - tight) * mu_s * f[0] => 1,
+                _ => 0,
+            };
+        }
+    }
+    let q = dirs.len();
+    if q == 0 {
+        return false;
+    }
+    let m = nalgebra::DMatrix::from_fn(6, q, |i, j| dirs[j][i]);
+    let sv = m.svd(false, false).singular_values;
+    let smax = sv.max();
+    let rank = sv.iter().filter(|&&x| x > 1e-10 * smax).count();
+    rank < q || rank + curved < 6
+}
