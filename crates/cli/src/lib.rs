@@ -193,6 +193,12 @@ struct SolveFlags {
     /// the relative excess over the exact optimum), no SOCP needed.
     #[arg(long)]
     bracket: bool,
+    /// Give each optimal point `grad`: the derivative of s with respect to the wrench, each
+    /// contact's position, normal (as the file writes it, the tangent held), mu and mu_s
+    /// (docs/cli.md); a degenerate optimum's is one subgradient and says `"gradient":
+    /// "subgradient"`.
+    #[arg(long)]
+    gradient: bool,
 }
 
 impl SolveFlags {
@@ -209,6 +215,7 @@ impl SolveFlags {
             paper_step4: matches!(self.step4, Step4Arg::Paper),
             warm: true,
             bracket: self.bracket,
+            gradient: self.gradient,
         }
     }
 }
@@ -395,6 +402,11 @@ fn dispatch(
                 (false, Some(Format::Jsonl)) => Output::Jsonl,
                 (false, Some(Format::Csv)) => Output::Csv,
             };
+            if flags.gradient && matches!(output, Output::Csv | Output::Summary) {
+                return Err(input::input(
+                    "--gradient: the gradient is written in JSON (--format json or jsonl), not in csv or --summary",
+                ));
+            }
             let spec = flags.spec();
             spec.check()?;
             let unanswered = match output {

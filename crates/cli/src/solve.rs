@@ -6,6 +6,7 @@
 
 use crate::input::{Failure, grasp, input, linearization};
 use serde::Serialize;
+use sfc_core::gradient::Gradient;
 use sfc_core::{Contact, ContactForce, DistributeError, Distribution, Distributor, Wrench};
 use sfc_polar::{Polar, Step4};
 use sfc_scenarios::Scenario;
@@ -59,6 +60,9 @@ pub struct SolveSpec {
     pub warm: bool,
     /// Also solve on the circumscribed cones for `s_lower` and the certified gap (polar only).
     pub bracket: bool,
+    /// Give each optimal point the gradient of `s` with respect to the scenario's fields
+    /// ([`sfc_core::gradient`]).
+    pub gradient: bool,
 }
 
 impl SolveSpec {
@@ -67,6 +71,14 @@ impl SolveSpec {
         if self.bracket && self.method != Method::Polar {
             return Err(input(
                 "--bracket: the certified gap comes from the polar method (use --method polar)",
+            ));
+        }
+        if self.gradient
+            && self.backend.as_deref() == Some("clarabel")
+            && self.method == Method::Socp
+        {
+            return Err(input(
+                "--gradient: the exact problem's gradient comes from the native backend (drop --backend clarabel)",
             ));
         }
         Ok(())
@@ -194,6 +206,9 @@ pub struct Point {
     pub time_ns: f64,
     /// With [`SolveSpec::bracket`].
     pub bracket: Option<Bracket>,
+    /// With [`SolveSpec::gradient`], for an optimal point: the gradient of `s`, and whether the
+    /// optimum is degenerate (then it is one subgradient).
+    pub gradient: Option<(Gradient, bool)>,
 }
 
 /// The points of a run that were not answered: how many of each status, and the first one
@@ -263,6 +278,40 @@ pub struct Solver<D: ?Sized = dyn Distributor> {
     method: Box<D>,
     /// The circumscribed cones' polar method, for `s_lower`.
     outer: Option<Polar>,
+    /// With [`SolveSpec::gradient`]: what the gradient needs besides the answer.
+    gradient: Option<Gradients>,
+}
+
+/// What the gradient of a method's optimum needs: the contacts, and for the linearized cones
+/// their grasp (whose tight columns decide degeneracy) and, for l1lp, whose backends give no
+/// dual point, the polar method on the same cones (a maximizer of the same LP (24)).
+struct Gradients {
+    contacts: Vec<Contact>,
+    grasp: Option<sfc_core::Grasp>,
+    dual: Option<Polar>,
+}
+
+/// A load within this of 1, or a force within this of zero relative to `s`, makes an optimum
+/// degenerate ([`sfc_core::gradient::degenerate_linearized`], `degenerate_exact`).
+pub const GRADIENT_TIGHT: f64 = 1e-7;
+
+impl Gradients {
+    /// The gradient of the optimum `d` for `w`, and whether it is degenerate; `None` without a
+    /// dual point.
+    fn of(&mut self, w: &Wrench, d: &Distribution) -> Option<(Gradient, bool)> {
+        let u = match self.dual.as_mut() {
+            Some(polar) => polar.distribute(w).ok()?.dual?,
+            None => d.dual?,
+        };
+        let grad = sfc_core::gradient::gradient(&self.contacts, &d.forces, &u);
+        let degenerate = match &self.grasp {
+            Some(g) => sfc_core::gradient::degenerate_linearized(g, w, &u, GRADIENT_TIGHT),
+            None => {
+                sfc_core::gradient::degenerate_exact(&self.contacts, &d.forces, &u, GRADIENT_TIGHT)
+            }
+        };
+        Some((grad, degenerate))
+    }
 }
 
 /// A [`Solver`] that may move between threads (every backend but HiGHS, whose model is a C
@@ -391,7 +440,23 @@ where
         } else {
             None
         };
-        Ok(Solver { method, outer })
+        let gradient = spec.gradient.then(|| {
+            let linearized = spec.method != Method::Socp;
+            let g = grasp(contacts, lin).ok().filter(|_| linearized);
+            Gradients {
+                contacts: contacts.to_vec(),
+                dual: g
+                    .as_ref()
+                    .filter(|_| spec.method == Method::L1lp)
+                    .map(|g| Polar::new(g.clone())),
+                grasp: g,
+            }
+        });
+        Ok(Solver {
+            method,
+            outer,
+            gradient,
+        })
     }
 
     /// The method's name as reports print it (`polar`, `l1lp-microlp`, `socp-native`, ...).
@@ -431,10 +496,15 @@ where
                 error,
             }
         });
+        let gradient = match (self.gradient.as_mut(), verdict.distribution()) {
+            (Some(g), Some(d)) => g.of(w, d),
+            _ => None,
+        };
         Point {
             verdict,
             time_ns,
             bracket,
+            gradient,
         }
     }
 }
@@ -461,6 +531,11 @@ struct OptimalRecord<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     gap: Option<Option<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    grad: Option<GradRecord>,
+    /// `"subgradient"` where the optimum is degenerate.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gradient: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     i: Option<usize>,
     iterations: u64,
     pivots: u64,
@@ -471,6 +546,28 @@ struct OptimalRecord<'a> {
     step4_corrections: u64,
     #[serde(skip_serializing_if = "Option::is_none")]
     t: Option<f64>,
+}
+
+/// `"grad"`: the derivative of `s` with respect to each field of the scenario file.
+#[derive(Serialize)]
+struct GradRecord {
+    mu: Vec<Option<f64>>,
+    mu_s: Vec<Option<f64>>,
+    normal: Vec<[f64; 3]>,
+    position: Vec<[f64; 3]>,
+    wrench: [f64; 6],
+}
+
+impl GradRecord {
+    fn of(g: &Gradient) -> Self {
+        GradRecord {
+            mu: g.contacts.iter().map(|c| c.mu).collect(),
+            mu_s: g.contacts.iter().map(|c| c.mu_s).collect(),
+            normal: g.contacts.iter().map(|c| c.normal).collect(),
+            position: g.contacts.iter().map(|c| c.position).collect(),
+            wrench: g.wrench,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -554,6 +651,11 @@ fn point_json(
             &OptimalRecord {
                 forces: &d.forces,
                 gap,
+                grad: p.gradient.as_ref().map(|(g, _)| GradRecord::of(g)),
+                gradient: p
+                    .gradient
+                    .as_ref()
+                    .and_then(|(_, degenerate)| degenerate.then_some("subgradient")),
                 i,
                 iterations: d.counters.iterations,
                 pivots: d.counters.pivots,

@@ -1063,3 +1063,60 @@ fn an_undecidable_wrench_in_a_batch_and_a_long_trajectory() {
         assert_eq!(statuses[4500], "\"unproven\"");
     }
 }
+
+/// `--gradient`: each optimal point's `grad` has the scenario's shape and equals a central
+/// difference of `s` in the wrench (the file moved by hand, solved again); csv is refused.
+#[test]
+fn solve_with_the_gradient_gives_ds_by_each_field() {
+    let file = flask_file("2");
+    let doc: Value = serde_json::from_str(&file).expect("json");
+    for method in ["polar", "l1lp", "socp"] {
+        let out = json(&sfc(
+            &["solve", "-", "--method", method, "--gradient"],
+            Some(&file),
+        ));
+        let p = &out["points"][1];
+        let g = &p["grad"];
+        assert_eq!(g["wrench"].as_array().map(Vec::len), Some(6), "{method}");
+        for key in ["position", "normal", "mu", "mu_s"] {
+            assert_eq!(g[key].as_array().map(Vec::len), Some(3), "{method} {key}");
+        }
+        // d s / d w_0 by a central difference of the file.
+        let w0 = doc["wrenches"][1][0].as_f64().expect("w");
+        let h = 1e-5 * w0.abs().max(1.0);
+        let at = |x: f64| {
+            let mut d = doc.clone();
+            d["wrenches"] = serde_json::json!([doc["wrenches"][1].clone()]);
+            if let Some(o) = d.as_object_mut() {
+                o.remove("times");
+            }
+            d["wrenches"][0][0] = serde_json::json!(x);
+            let o = json(&sfc(
+                &["solve", "-", "--method", method],
+                Some(&d.to_string()),
+            ));
+            o["points"][0]["s"].as_f64().expect("s")
+        };
+        let fd = (at(w0 + h) - at(w0 - h)) / (2.0 * h);
+        let analytic = g["wrench"][0].as_f64().expect("g");
+        assert!(
+            (analytic - fd).abs() <= 1e-5 * fd.abs().max(1.0),
+            "{method}: {analytic} against {fd}"
+        );
+    }
+    refused(
+        &sfc(
+            &[
+                "solve",
+                "-",
+                "--method",
+                "polar",
+                "--gradient",
+                "--format",
+                "csv",
+            ],
+            Some(&file),
+        ),
+        "--gradient",
+    );
+}

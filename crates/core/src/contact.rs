@@ -481,6 +481,43 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_normal_chain_equals_finite_differences_through_the_loader() {
+        // f(v) = a . n + b . o + c . t of the frame built from the raw normal v (tangent held):
+        // its derivatives in the free frame vectors are a, b, c.
+        let (a, b, c) = (
+            Vec3::new(0.3, -1.2, 0.7),
+            Vec3::new(-0.4, 0.5, 2.0),
+            Vec3::new(1.1, 0.2, -0.6),
+        );
+        let model = Model::point(0.5).expect("valid");
+        for (v, tangent) in [
+            (Vec3::new(0.2, -0.9, 0.4), Some(Vec3::new(1.0, 0.3, 0.0))),
+            (Vec3::new(2.0, 1.0, -3.0), None),
+        ] {
+            let p = Vec3::new(5.0, -2.0, 1.0);
+            let f = |v: Vec3| {
+                let k = Contact::new(p, v, tangent, model).expect("valid");
+                a.dot(k.normal()) + b.dot(k.o()) + c.dot(k.t())
+            };
+            let g = Contact::new(p, v, tangent, model)
+                .expect("valid")
+                .normal_chain(&a, &b, &c);
+            for i in 0..3 {
+                let h = 1e-6;
+                let (mut up, mut down) = (v, v);
+                up[i] += h;
+                down[i] -= h;
+                let fd = (f(up) - f(down)) / (2.0 * h);
+                assert!(
+                    (g[i] - fd).abs() <= 1e-7 * (1.0 + fd.abs()),
+                    "{i}: {} against {fd}",
+                    g[i]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn the_support_edge_attains_the_load_and_lies_on_the_cone() {
         let g = [0.3, -1.2, 0.7, 2.5];
         for m in [

@@ -15,15 +15,22 @@ use crate::{Contact, ContactForce, Grasp, Model, Vec3, Wrench};
 pub struct Gradient {
     /// `ds / dw_ext = -u`.
     pub wrench: [f64; 6],
+    /// Each contact's fields, in the file's order.
+    pub contacts: Vec<ContactGradient>,
+}
+
+/// The derivative of `s` with respect to one contact's fields.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactGradient {
     /// `ds / dr_i = u_m x F_i`, `F_i` the contact's force in the object frame.
-    pub position: Vec<[f64; 3]>,
+    pub position: [f64; 3],
     /// `ds / dv_i` for the normal `v_i` as given ([`Contact::normal_chain`]): orthogonal to it.
-    pub normal: Vec<[f64; 3]>,
+    pub normal: [f64; 3],
     /// `ds / dmu_i = -(f_o g_o + f_t g_t) / mu_i` (`g = G_i^T u`); `None` where the model has no
     /// `mu`.
-    pub mu: Vec<Option<f64>>,
+    pub mu: Option<f64>,
     /// `ds / dmu_s,i = -f_s g_s / mu_s,i`; `None` where the model has no `mu_s`.
-    pub mu_s: Vec<Option<f64>>,
+    pub mu_s: Option<f64>,
 }
 
 /// The gradient of the optimum whose forces are `forces` (each contact's `[f_n, f_o, f_t, f_s]`)
@@ -34,23 +41,14 @@ pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gr
     let uf = Vec3::new(u[0], u[1], u[2]);
     let um = Vec3::new(u[3], u[4], u[5]);
     let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
-    let mut g = Gradient {
-        wrench: std::array::from_fn(|i| -u[i]),
-        position: Vec::with_capacity(contacts.len()),
-        normal: Vec::with_capacity(contacts.len()),
-        mu: Vec::with_capacity(contacts.len()),
-        mu_s: Vec::with_capacity(contacts.len()),
-    };
-    for (c, f) in contacts.iter().zip(forces) {
+    let per_contact = contacts.iter().zip(forces).map(|(c, f)| {
         let [f_n, f_o, f_t, f_s] = *f;
         let world = c.normal() * f_n + c.o() * f_o + c.t() * f_t;
-        g.position.push(um.cross(&world).into());
         // d(u^T G f)/dd for a frame vector d carrying the force component x: x (u_f + u_m x r),
         // and the spin's f_s u_m on the normal.
         let v = uf + um.cross(c.position());
         let a_n = -(v * f_n + um * f_s);
         let (a_o, a_t) = (-(v * f_o), -(v * f_t));
-        g.normal.push(c.normal_chain(&a_n, &a_o, &a_t).into());
         let d = c.dual(&uv);
         let (mu, mu_s) = match *c.model() {
             Model::Frictionless => (None, None),
@@ -59,10 +57,17 @@ pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gr
                 (Some(mu), Some(mu_s))
             }
         };
-        g.mu.push(mu.map(|mu| -(f_o * d[1] + f_t * d[2]) / mu));
-        g.mu_s.push(mu_s.map(|mu_s| -(f_s * d[3]) / mu_s));
+        ContactGradient {
+            position: um.cross(&world).into(),
+            normal: c.normal_chain(&a_n, &a_o, &a_t).into(),
+            mu: mu.map(|mu| -(f_o * d[1] + f_t * d[2]) / mu),
+            mu_s: mu_s.map(|mu_s| -(f_s * d[3]) / mu_s),
+        }
+    });
+    Gradient {
+        wrench: std::array::from_fn(|i| -u[i]),
+        contacts: per_contact.collect(),
     }
-    g
 }
 
 /// Whether the optimum of LP (24) at `u` on the linearized `grasp` is degenerate, so that the
@@ -71,24 +76,31 @@ pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gr
 /// forces they carry, `W_T lambda = -w_ext`, are all positive (above `tight` of the largest).
 pub fn degenerate_linearized(grasp: &Grasp, w_ext: &Wrench, u: &Wrench, tight: f64) -> bool {
     let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
-    let cols: Vec<&[f64; 6]> = grasp
-        .columns()
-        .iter()
-        .filter(|w| (0..6).map(|i| w[i] * uv[i]).sum::<f64>() >= 1.0 - tight)
-        .collect();
-    if cols.len() != 6 {
+    let mut cols = [[0.0; 6]; 6];
+    let mut found = 0;
+    for w in grasp.columns() {
+        if (0..6).map(|i| w[i] * uv[i]).sum::<f64>() >= 1.0 - tight {
+            if found == 6 {
+                return true;
+            }
+            cols[found] = *w;
+            found += 1;
+        }
+    }
+    if found != 6 {
         return true;
     }
     let l = crate::characteristic_length(grasp.contacts());
     let d = |i: usize| if i < 3 { 1.0 } else { 1.0 / l };
     let m = nalgebra::Matrix6::from_fn(|i, j| cols[j][i] * d(i));
-    let svd = m.svd(false, false);
-    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-    if smin.is_nan() || smin <= 1e-10 * smax {
+    let lu = m.lu();
+    let diag = lu.u().diagonal().map(f64::abs);
+    let big = m.amax();
+    if diag.min().is_nan() || diag.min() <= 1e-10 * big {
         return true;
     }
     let rhs = nalgebra::Vector6::from_fn(|i, _| -w_ext[i] * d(i));
-    match m.lu().solve(&rhs) {
+    match lu.solve(&rhs) {
         Some(lambda) => {
             let top = lambda.amax();
             top.is_nan() || top <= 0.0 || lambda.iter().any(|&x| x.is_nan() || x <= tight * top)
@@ -147,12 +159,44 @@ pub fn degenerate_exact(
         }
     }
     let q = dirs.len();
-    if q == 0 {
-        return false;
+    // More directions than six are dependent: the forces are not unique.
+    if q > 6 {
+        return true;
     }
-    let m = nalgebra::DMatrix::from_fn(6, q, |i, j| dirs[j][i]);
-    let sv = m.svd(false, false).singular_values;
-    let smax = sv.max();
-    let rank = sv.iter().filter(|&&x| x > 1e-10 * smax).count();
-    rank < q || rank + curved < 6
+    !independent(&dirs) || q + curved < 6
+}
+
+/// Whether the columns `dirs` (at most six) are independent: the pivoted Cholesky factorization
+/// of their Gram matrix meets no pivot below `1e-20` of the largest diagonal (singular values
+/// below `1e-10` of the largest).
+fn independent(dirs: &[[f64; 6]]) -> bool {
+    let q = dirs.len();
+    let mut a = [[0.0; 6]; 6];
+    for i in 0..q {
+        for j in 0..q {
+            a[i][j] = (0..6).map(|k| dirs[i][k] * dirs[j][k]).sum();
+        }
+    }
+    let scale = (0..q).map(|i| a[i][i]).fold(0.0_f64, f64::max);
+    let mut order: [usize; 6] = std::array::from_fn(|i| i);
+    for k in 0..q {
+        let p = (k..q)
+            .max_by(|&x, &y| a[order[x]][order[x]].total_cmp(&a[order[y]][order[y]]))
+            .unwrap_or(k);
+        order.swap(k, p);
+        let pk = order[k];
+        let pivot = a[pk][pk];
+        if pivot.is_nan() || pivot <= 1e-20 * scale {
+            return false;
+        }
+        for x in k + 1..q {
+            let i = order[x];
+            let f = a[i][pk] / pivot;
+            for y in k + 1..q {
+                let j = order[y];
+                a[i][j] -= f * a[pk][j];
+            }
+        }
+    }
+    true
 }

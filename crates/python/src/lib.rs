@@ -76,6 +76,55 @@ struct Answers {
     certificate: Vec<f64>,
     s_lower: Option<Vec<f64>>,
     gap: Option<Vec<f64>>,
+    grad: Option<GradArrays>,
+}
+
+/// With `gradient=True`: the gradient of every optimal row, NaN elsewhere (and where a model has
+/// no such coefficient), row-major as the arrays' shapes give.
+struct GradArrays {
+    wrench: Vec<f64>,
+    position: Vec<f64>,
+    normal: Vec<f64>,
+    mu: Vec<f64>,
+    mu_s: Vec<f64>,
+    subgradient: Vec<bool>,
+}
+
+impl GradArrays {
+    fn with_capacity(n: usize, m: usize) -> Self {
+        GradArrays {
+            wrench: Vec::with_capacity(n * 6),
+            position: Vec::with_capacity(n * m * 3),
+            normal: Vec::with_capacity(n * m * 3),
+            mu: Vec::with_capacity(n * m),
+            mu_s: Vec::with_capacity(n * m),
+            subgradient: Vec::with_capacity(n),
+        }
+    }
+
+    /// One row: the point's gradient, or NaN for `m` contacts.
+    fn push(&mut self, g: Option<&(sfc_core::gradient::Gradient, bool)>, m: usize) {
+        match g {
+            Some((g, degenerate)) => {
+                self.wrench.extend_from_slice(&g.wrench);
+                for c in &g.contacts {
+                    self.position.extend_from_slice(&c.position);
+                    self.normal.extend_from_slice(&c.normal);
+                    self.mu.push(c.mu.unwrap_or(f64::NAN));
+                    self.mu_s.push(c.mu_s.unwrap_or(f64::NAN));
+                }
+                self.subgradient.push(*degenerate);
+            }
+            None => {
+                self.wrench.extend_from_slice(&[f64::NAN; 6]);
+                self.position.extend(std::iter::repeat_n(f64::NAN, m * 3));
+                self.normal.extend(std::iter::repeat_n(f64::NAN, m * 3));
+                self.mu.extend(std::iter::repeat_n(f64::NAN, m));
+                self.mu_s.extend(std::iter::repeat_n(f64::NAN, m));
+                self.subgradient.push(false);
+            }
+        }
+    }
 }
 
 impl PyGrasp {
@@ -115,6 +164,7 @@ impl PyGrasp {
             certificate: Vec::with_capacity(n * 6),
             s_lower: spec.bracket.then(|| Vec::with_capacity(n)),
             gap: spec.bracket.then(|| Vec::with_capacity(n)),
+            grad: spec.gradient.then(|| GradArrays::with_capacity(n, m)),
         };
         for w in wrenches {
             // Every row is answered: a point the method cannot answer gets its status and
@@ -146,6 +196,9 @@ impl PyGrasp {
                     }
                 }
             }
+            if let Some(g) = a.grad.as_mut() {
+                g.push(p.gradient.as_ref(), m);
+            }
             if let Some(b) = p.bracket {
                 if let Some(v) = a.s_lower.as_mut() {
                     v.push(b.s_lower.unwrap_or(f64::NAN));
@@ -169,6 +222,7 @@ fn spec_of(
     backend: Option<String>,
     warm: bool,
     bracket: bool,
+    gradient: bool,
 ) -> Result<SolveSpec, Failure> {
     let spec = SolveSpec {
         method: Method::from_name(method)?,
@@ -178,6 +232,7 @@ fn spec_of(
         paper_step4: false,
         warm,
         bracket,
+        gradient,
     };
     // The CLI's own check of every flag (J, K, the backend's name), before any grasp is seen.
     spec.validate()?;
@@ -205,7 +260,7 @@ impl PyGrasp {
     }
 
     /// The least-s forces for every row of `wrenches` (see the package's `Grasp.solve`).
-    #[pyo3(signature = (wrenches, method, j, k, backend, warm, bracket))]
+    #[pyo3(signature = (wrenches, method, j, k, backend, warm, bracket, gradient))]
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
@@ -217,8 +272,9 @@ impl PyGrasp {
         backend: Option<String>,
         warm: bool,
         bracket: bool,
+        gradient: bool,
     ) -> PyResult<Solution> {
-        let spec = spec_of(method, j, k, backend, warm, bracket).map_err(raise)?;
+        let spec = spec_of(method, j, k, backend, warm, bracket, gradient).map_err(raise)?;
         let w = wrenches_of("wrenches", &wrenches).map_err(raise)?;
         drop(wrenches);
         let answers = py.detach(|| self.run(&spec, &w)).map_err(raise)?;
@@ -330,6 +386,25 @@ struct Solution {
     /// circumscribed cones balance the wrench, NaN where neither does); `None` otherwise.
     #[pyo3(get)]
     gap: Option<Py<PyArray1<f64>>>,
+    /// `(n, 6)` with `gradient=True`: `ds / dw_ext` (NaN where not optimal); `None` otherwise.
+    #[pyo3(get)]
+    grad_wrench: Option<Py<PyArray2<f64>>>,
+    /// `(n, m, 3)` with `gradient=True`: `ds / d position` per contact.
+    #[pyo3(get)]
+    grad_position: Option<Py<PyArray3<f64>>>,
+    /// `(n, m, 3)` with `gradient=True`: `ds / d normal` per contact, the normal as given.
+    #[pyo3(get)]
+    grad_normal: Option<Py<PyArray3<f64>>>,
+    /// `(n, m)` with `gradient=True`: `ds / d mu` (NaN for a frictionless contact).
+    #[pyo3(get)]
+    grad_mu: Option<Py<PyArray2<f64>>>,
+    /// `(n, m)` with `gradient=True`: `ds / d mu_s` (NaN where the model has no spin friction).
+    #[pyo3(get)]
+    grad_mu_s: Option<Py<PyArray2<f64>>>,
+    /// Per wrench with `gradient=True`: whether the optimum is degenerate, so that the gradient
+    /// is one subgradient.
+    #[pyo3(get)]
+    subgradient: Option<Vec<bool>>,
 }
 
 impl Solution {
@@ -353,8 +428,42 @@ impl Solution {
                 .unbind(),
             s_lower: a.s_lower.map(|v| v.into_pyarray(py).unbind()),
             gap: a.gap.map(|v| v.into_pyarray(py).unbind()),
+            grad_wrench: grad2(py, a.grad.as_ref().map(|g| &g.wrench), (n, 6))?,
+            grad_position: grad3(py, a.grad.as_ref().map(|g| &g.position), (n, m, 3))?,
+            grad_normal: grad3(py, a.grad.as_ref().map(|g| &g.normal), (n, m, 3))?,
+            grad_mu: grad2(py, a.grad.as_ref().map(|g| &g.mu), (n, m))?,
+            grad_mu_s: grad2(py, a.grad.as_ref().map(|g| &g.mu_s), (n, m))?,
+            subgradient: a.grad.map(|g| g.subgradient),
         })
     }
+}
+
+/// An optional gradient array of `shape`.
+fn grad2(
+    py: Python<'_>,
+    v: Option<&Vec<f64>>,
+    shape: (usize, usize),
+) -> PyResult<Option<Py<PyArray2<f64>>>> {
+    v.map(|v| {
+        Array2::from_shape_vec(shape, v.clone())
+            .map(|a| a.into_pyarray(py).unbind())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    })
+    .transpose()
+}
+
+/// An optional gradient array of `shape`.
+fn grad3(
+    py: Python<'_>,
+    v: Option<&Vec<f64>>,
+    shape: (usize, usize, usize),
+) -> PyResult<Option<Py<PyArray3<f64>>>> {
+    v.map(|v| {
+        Array3::from_shape_vec(shape, v.clone())
+            .map(|a| a.into_pyarray(py).unbind())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    })
+    .transpose()
 }
 
 #[pymethods]
@@ -380,7 +489,7 @@ impl Solution {
 /// Many grasps at once, in parallel over grasps (rayon), the GIL released. Every input is checked
 /// before any work; a method's failure names the grasp and the wrench.
 #[pyfunction]
-#[pyo3(signature = (grasps, wrenches_list, method, j, k, backend, warm, bracket, threads))]
+#[pyo3(signature = (grasps, wrenches_list, method, j, k, backend, warm, bracket, gradient, threads))]
 #[allow(clippy::too_many_arguments)]
 fn solve_many(
     py: Python<'_>,
@@ -392,6 +501,7 @@ fn solve_many(
     backend: Option<String>,
     warm: bool,
     bracket: bool,
+    gradient: bool,
     threads: Option<i64>,
 ) -> PyResult<Vec<Solution>> {
     if grasps.len() != wrenches_list.len() {
@@ -401,7 +511,7 @@ fn solve_many(
             grasps.len()
         )));
     }
-    let spec = spec_of(method, j, k, backend, warm, bracket).map_err(raise)?;
+    let spec = spec_of(method, j, k, backend, warm, bracket, gradient).map_err(raise)?;
     let threads = threads_arg(threads)?;
     let wrenches = wrenches_list
         .iter()

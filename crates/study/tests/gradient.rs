@@ -137,18 +137,23 @@ fn fields(
     }
     for i in 0..contacts.len() {
         for k in 0..3 {
-            out.push((Field::Position(i, k), g.position[i][k], step * l, s / l));
-            out.push((Field::Normal(i, k), g.normal[i][k], step, s));
+            out.push((
+                Field::Position(i, k),
+                g.contacts[i].position[k],
+                step * l,
+                s / l,
+            ));
+            out.push((Field::Normal(i, k), g.contacts[i].normal[k], step, s));
         }
         if let (
             Some(d),
             Model::Point { mu } | Model::SoftLinear { mu, .. } | Model::SoftElliptic { mu, .. },
-        ) = (g.mu[i], *contacts[i].model())
+        ) = (g.contacts[i].mu, *contacts[i].model())
         {
             out.push((Field::Mu(i), d, step * mu, s / mu));
         }
         if let (Some(d), Model::SoftLinear { mu_s, .. } | Model::SoftElliptic { mu_s, .. }) =
-            (g.mu_s[i], *contacts[i].model())
+            (g.contacts[i].mu_s, *contacts[i].model())
         {
             out.push((Field::MuS(i), d, step * mu_s, s / mu_s));
         }

@@ -99,9 +99,9 @@ def _backend(value):
     return value
 
 
-def _solve_args(method, j, k, backend, warm, bracket):
+def _solve_args(method, j, k, backend, warm, bracket, gradient=False):
     """`solve`'s keyword arguments, checked, in the extension's order."""
-    return (_method(method), _index("--j", j), _index("--k", k), _backend(backend), bool(warm), bool(bracket))
+    return (_method(method), _index("--j", j), _index("--k", k), _backend(backend), bool(warm), bool(bracket), bool(gradient))
 
 
 def _method(value):
@@ -137,7 +137,7 @@ class Grasp:
     def __repr__(self):
         return f"Grasp({len(self)} contacts)"
 
-    def solve(self, wrenches, method="polar", j=10, k=2, backend=None, warm=True, bracket=False):
+    def solve(self, wrenches, method="polar", j=10, k=2, backend=None, warm=True, bracket=False, gradient=False):
         """The least-s contact forces for every row of `wrenches`, an (n, 6) array of external
         wrenches [fx, fy, fz, mx, my, mz] (N, N mm), as `sfc solve --method METHOD --j J --k K
         [--backend B] [--bracket]` gives them.
@@ -146,8 +146,13 @@ class Grasp:
         ([f_n, f_o, f_t, f_s] per contact), `time_ns` (n,) (the solver's own clock), `status`
         ("optimal", "infeasible", "unproven" or "failed" per row), `error` (the method's message
         where unproven or failed, else None), `certificate` (n, 6), `iterations`, `pivots`, and
-        with `bracket=True` `s_lower` and `gap` (n,). The GIL is released while Rust works."""
-        return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket))
+        with `bracket=True` `s_lower` and `gap` (n,). With `gradient=True` (`sfc solve
+        --gradient`): `grad_wrench` (n, 6), `grad_position` (n, m, 3), `grad_normal` (n, m, 3),
+        `grad_mu` (n, m) and `grad_mu_s` (n, m), the derivatives of `s` with respect to those
+        fields as given (NaN where not optimal or where a model has no such coefficient), and
+        `subgradient` (True where the optimum is degenerate). The GIL is released while Rust
+        works."""
+        return self._grasp.solve(_wrench_array("wrenches", wrenches), *_solve_args(method, j, k, backend, warm, bracket, gradient))
 
     def inspect(self, j=10, k=2):
         """`sfc inspect`'s report as a dict: per contact its model, frame, edges and grasp matrix,
@@ -217,7 +222,7 @@ def quality_many(grasps, j=10, k=2, exact=False, tolerance=1e-3, length=None, th
     return [_json.loads(t) for t in texts]
 
 
-def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, warm=True, bracket=False, threads=None):
+def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, warm=True, bracket=False, gradient=False, threads=None):
     """`Grasp.solve` for many grasps at once: `grasps[i]` (a `Grasp` or what `Grasp()` takes) with
     `wrenches_list[i]`, in parallel over grasps on `threads` threads (default: all cores), the GIL
     released. Returns one `Solution` per grasp, in order; equal to solving them one by one."""
@@ -226,6 +231,6 @@ def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, w
     return _sfc.solve_many(
         [g._grasp for g in grasps],
         arrays,
-        *_solve_args(method, j, k, backend, warm, bracket),
+        *_solve_args(method, j, k, backend, warm, bracket, gradient),
         None if threads is None else _index("--threads", threads),
     )
