@@ -1,13 +1,14 @@
 //! The gradient of `s` ([`sfc_core::gradient`]) against central finite differences of each
 //! method's own `s`, on seeded grasps of 3 to 6 contacts of mixed models: polar and l1lp on
-//! `J = 6, K = 2`, and the exact solver. Each parameter is a field of the scenario file as
-//! written (the wrench, each position, each normal with the tangent held as given, `mu`,
-//! `mu_s`), moved by a step chosen per kind: `1e-6` of the wrench's size, `1e-6` of the grasp's
-//! characteristic length, `1e-6` on the unit normal, `1e-6` of `mu` or `mu_s`. A component's
-//! error is `|g - fd|` over `|fd|`, floored at `1e-6` of the kind's scale (`s` over the wrench's
-//! size, the length, 1, `mu`); optima flagged degenerate ([`sfc_core::gradient::
-//! degenerate_linearized`], [`sfc_core::gradient::degenerate_exact`]) give subgradients and are
-//! counted, not compared.
+//! `J = 6, K = 2`, and the exact solver (certified to 1e-12, [`tight_exact`]). Each parameter is
+//! a field of the scenario file as written (the wrench, each position, each normal with the
+//! tangent held as given, `mu`, `mu_s`), moved by steps from [`STEP`] of its kind's size (the
+//! wrench's size, the grasp's characteristic length, 1 for the unit normal, `mu` or `mu_s`)
+//! down, as [`finite_difference`] chooses them. A component's error is `|g - fd|` over `|fd|`,
+//! floored at [`FLOOR`] of the kind's scale (`s` over that size). Optima flagged degenerate
+//! (`degenerate_linearized`, `degenerate_exact`, at [`TIGHT`]) or near the edge of force closure
+//! ([`MAX_RATIO`]) give subgradients or are solved to round-off only, and are counted, not
+//! compared.
 
 use sfc_core::gradient::{Gradient, degenerate_exact, degenerate_linearized, gradient};
 use sfc_core::{Contact, Distribution, Distributor, Grasp, Linearization, Model, Wrench};
@@ -21,15 +22,12 @@ const TIGHT: f64 = 1e-4;
 /// optimum compared.
 const MAX_RATIO: f64 = 100.0;
 
-/// The step, relative to the kind's size: small for the linearized methods, whose `s` has
-/// kinks where the optimal basis changes; larger for the exact one, whose `s` is smooth but
-/// solved to about 1e-13.
-fn step(method: Method) -> f64 {
-    match method {
-        Method::Exact => 1e-4,
-        _ => 1e-5,
-    }
-}
+/// The first step of the finite differences, relative to the kind's size.
+const STEP: f64 = 1e-4;
+
+/// How closely (relative to the kind's scale) two successive central differences must agree for
+/// the longer step's to stand: about the round-off of `s` (1e-13 of it) over the shorter step.
+const AGREE: f64 = 1e-7;
 
 /// The floor of a component's error, relative to the kind's scale: the finite differences'
 /// round-off (`s` to about 1e-14 over a step of 1e-5 is 1e-9 of the scale) stays below it.
@@ -56,7 +54,21 @@ fn solve(method: Method, contacts: &[Contact], w: &Wrench) -> Option<Distributio
             let g = Grasp::new(contacts.to_vec(), lin()).ok()?;
             sfc_l1lp::MicroLp::new(g).ok()?.distribute(w).ok()
         }
-        Method::Exact => sfc_socp::Native::new(contacts.to_vec()).distribute(w).ok(),
+        Method::Exact => sfc_socp::Native::with_settings(contacts.to_vec(), tight_exact())
+            .ok()?
+            .distribute(w)
+            .ok(),
+    }
+}
+
+/// The exact solver certified to `1e-12` in place of its default `GAP_TOL = 1e-9`, so that the
+/// finite differences resolve components down to `1e-12 / step` of their scale.
+fn tight_exact() -> sfc_socp::native::Settings {
+    sfc_socp::native::Settings {
+        gap_tol: 1e-12,
+        feas_tol: 1e-12,
+        projected_tol: 8e-12,
+        ..sfc_socp::native::Settings::default()
     }
 }
 
@@ -164,7 +176,10 @@ fn fields(
 #[derive(Default, Debug)]
 struct Tally {
     grasps: usize,
+    /// Of `grasps`, those flagged degenerate or near the edge of force closure.
     degenerate: usize,
+    /// Of `degenerate`, those near the edge of force closure.
+    near_edge: usize,
     components: usize,
     within_1e6: usize,
     beyond_1e4: usize,
@@ -172,11 +187,16 @@ struct Tally {
 }
 
 /// The central difference of `at` at the first of the steps `h`, `h / 10`, `h / 100` that
-/// agrees with the next shorter one to `1e-8` of `scale`, else Richardson's extrapolation
+/// agrees with the next shorter one to `agree` of `scale`, else Richardson's extrapolation
 /// `d(h / 10) + (d(h / 10) - d(h)) / 99` of the pair that agrees best (a central difference errs
 /// by `O(h^2)`): a fixed step is either too long where `s` bends sharply (an exact optimum whose
 /// dual point is nearly free) or too short for the solve's round-off.
-fn finite_difference(at: impl Fn(f64) -> Option<f64>, h: f64, scale: f64) -> Option<f64> {
+fn finite_difference(
+    at: impl Fn(f64) -> Option<f64>,
+    h: f64,
+    scale: f64,
+    agree: f64,
+) -> Option<f64> {
     let central = |h: f64| Some((at(h)? - at(-h)?) / (2.0 * h));
     let mut last = central(h)?;
     let mut best = (f64::INFINITY, last);
@@ -185,7 +205,7 @@ fn finite_difference(at: impl Fn(f64) -> Option<f64>, h: f64, scale: f64) -> Opt
         h /= 10.0;
         let next = central(h)?;
         let change = (next - last).abs();
-        if change <= 1e-8 * scale {
+        if change <= agree * scale {
             return Some(last);
         }
         if change < best.0 {
@@ -237,6 +257,7 @@ fn check(method: Method, want: usize) -> Tally {
         if d.s > MAX_RATIO * size {
             t.grasps += 1;
             t.degenerate += 1;
+            t.near_edge += 1;
             continue;
         }
         let Some(u) = dual(method, &contacts, &w, &d) else {
@@ -255,12 +276,12 @@ fn check(method: Method, want: usize) -> Tally {
             continue;
         }
         let g = gradient(&contacts, &d.forces, &u);
-        for (field, analytic, h, scale) in fields(&contacts, &w, d.s, &g, step(method)) {
+        for (field, analytic, h, scale) in fields(&contacts, &w, d.s, &g, STEP) {
             let at = |h: f64| {
                 let (c, w) = moved(&contacts, &w, field, h)?;
                 Some(solve(method, &c, &w)?.s)
             };
-            let Some(fd) = finite_difference(at, h, scale) else {
+            let Some(fd) = finite_difference(at, h, scale, AGREE) else {
                 continue;
             };
             let err = (analytic - fd).abs() / fd.abs().max(FLOOR * scale);
@@ -289,9 +310,10 @@ fn holds(method: Method) {
     eprintln!("{method:?}: {t:?}");
     assert!(t.grasps - t.degenerate >= 500, "{t:?}");
     assert!(t.within_1e6 * 100 >= 95 * t.components, "{t:?}");
-    // A few components of the exact solver's finite differences are round-off of solves
-    // certified to `GAP_TOL`, and a few of the linearized ones step across a kink.
-    assert!(t.beyond_1e4 * 200 <= t.components, "{t:?}");
+    // Measured: no component beyond 1e-4 for polar and l1lp, one of 21 838 for the exact solver
+    // (1.5e-4, a normal's derivative on a sharply bent optimum).
+    assert!(t.beyond_1e4 * 10_000 <= t.components, "{t:?}");
+    assert!(t.worst <= 1e-3, "{t:?}");
 }
 
 #[test]
