@@ -282,8 +282,11 @@ pub struct Contact {
     o: Vec3,
     t: Vec3,
     model: Model,
-    /// The length of the normal as given (the frame's derivatives need it).
-    normal_length: f64,
+    /// One over the length of the normal as given (the frame's derivatives need it).
+    inv_normal_length: f64,
+    /// One over the length of the tangent's direction made orthogonal to the normal, before it
+    /// was normalized into `o`.
+    inv_orth_length: f64,
     /// The unit direction `o` was made orthogonal to the normal from: the tangent as given,
     /// or the chosen coordinate axis.
     tangent_dir: Vec3,
@@ -361,7 +364,8 @@ impl Contact {
             o,
             t,
             model,
-            normal_length: normal.norm(),
+            inv_normal_length: 1.0 / normal.norm(),
+            inv_orth_length: 1.0 / orth.norm(),
             tangent_dir: dir,
         })
     }
@@ -384,11 +388,10 @@ impl Contact {
     /// / |v|`, so the result lies in the plane orthogonal to `n`.
     pub fn normal_chain(&self, a_n: &Vec3, a_o: &Vec3, a_t: &Vec3) -> Vec3 {
         let (n, o, dir) = (&self.normal, &self.o, &self.tangent_dir);
-        let orth = (dir - n * n.dot(dir)).norm();
         let b_o = a_o + a_t.cross(n);
-        let c = (b_o - o * o.dot(&b_o)) / orth;
+        let c = (b_o - o * o.dot(&b_o)) * self.inv_orth_length;
         let d_n = a_n + o.cross(a_t) - c * n.dot(dir) - dir * c.dot(n);
-        (d_n - n * n.dot(&d_n)) / self.normal_length
+        (d_n - n * n.dot(&d_n)) * self.inv_normal_length
     }
 
     /// The contact point `r_i` in the object frame (mm).
