@@ -410,6 +410,9 @@ struct Solution {
 impl Solution {
     fn new(py: Python<'_>, a: Answers, n: usize, m: usize) -> PyResult<Solution> {
         let shape_err = |e: numpy::ndarray::ShapeError| PyRuntimeError::new_err(e.to_string());
+        let mut grad = a.grad;
+        let take = std::mem::take::<Vec<f64>>;
+        use numpy::ndarray::{Ix2, Ix3};
         Ok(Solution {
             method: a.method,
             s: a.s.into_pyarray(py).unbind(),
@@ -428,38 +431,28 @@ impl Solution {
                 .unbind(),
             s_lower: a.s_lower.map(|v| v.into_pyarray(py).unbind()),
             gap: a.gap.map(|v| v.into_pyarray(py).unbind()),
-            grad_wrench: grad2(py, a.grad.as_ref().map(|g| &g.wrench), (n, 6))?,
-            grad_position: grad3(py, a.grad.as_ref().map(|g| &g.position), (n, m, 3))?,
-            grad_normal: grad3(py, a.grad.as_ref().map(|g| &g.normal), (n, m, 3))?,
-            grad_mu: grad2(py, a.grad.as_ref().map(|g| &g.mu), (n, m))?,
-            grad_mu_s: grad2(py, a.grad.as_ref().map(|g| &g.mu_s), (n, m))?,
-            subgradient: a.grad.map(|g| g.subgradient),
+            grad_wrench: grad_array(py, grad.as_mut().map(|g| take(&mut g.wrench)), Ix2(n, 6))?,
+            grad_position: grad_array(
+                py,
+                grad.as_mut().map(|g| take(&mut g.position)),
+                Ix3(n, m, 3),
+            )?,
+            grad_normal: grad_array(py, grad.as_mut().map(|g| take(&mut g.normal)), Ix3(n, m, 3))?,
+            grad_mu: grad_array(py, grad.as_mut().map(|g| take(&mut g.mu)), Ix2(n, m))?,
+            grad_mu_s: grad_array(py, grad.as_mut().map(|g| take(&mut g.mu_s)), Ix2(n, m))?,
+            subgradient: grad.map(|g| g.subgradient),
         })
     }
 }
 
-/// An optional gradient array of `shape`.
-fn grad2(
+/// An optional gradient array of `shape`, the vector moved in.
+fn grad_array<D: numpy::ndarray::Dimension>(
     py: Python<'_>,
-    v: Option<&Vec<f64>>,
-    shape: (usize, usize),
-) -> PyResult<Option<Py<PyArray2<f64>>>> {
+    v: Option<Vec<f64>>,
+    shape: D,
+) -> PyResult<Option<Py<numpy::PyArray<f64, D>>>> {
     v.map(|v| {
-        Array2::from_shape_vec(shape, v.clone())
-            .map(|a| a.into_pyarray(py).unbind())
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
-    })
-    .transpose()
-}
-
-/// An optional gradient array of `shape`.
-fn grad3(
-    py: Python<'_>,
-    v: Option<&Vec<f64>>,
-    shape: (usize, usize, usize),
-) -> PyResult<Option<Py<PyArray3<f64>>>> {
-    v.map(|v| {
-        Array3::from_shape_vec(shape, v.clone())
+        numpy::ndarray::Array::from_shape_vec(shape, v)
             .map(|a| a.into_pyarray(py).unbind())
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))
     })
