@@ -336,8 +336,13 @@ fn expand(
         }
         match hull.insert(w, f) {
             Ok(new) => {
+                // A facet beyond the least support value cannot be the nearest (`T` lies in
+                // `Q`, so the nearest facet is no farther than `Q`'s boundary).
                 for nf in new {
-                    queue.push(Near(hull.facets[nf as usize].d, nf));
+                    let d = hull.facets[nf as usize].d;
+                    if d <= upper.0 {
+                        queue.push(Near(d, nf));
+                    }
                 }
             }
             // The support point cannot join the hull (round-off decides which facets it sees

@@ -53,6 +53,9 @@ pub struct Facet {
     pub v: [u32; 6],
     /// `nbr[k]`: the facet across the ridge opposite `v[k]`.
     pub nbr: [u32; 6],
+    /// `back[k]`: the slot of `nbr[k]` that points back here (`nbr[k].nbr[back[k]]` is this
+    /// facet).
+    back: [u8; 6],
     /// The outward unit normal.
     pub n: V6,
     /// The offset: `n^T x = d` on the facet.
@@ -61,6 +64,19 @@ pub struct Facet {
     pub alive: bool,
     /// While a point is inserted: `made[k]`, the new facet on the ridge opposite `v[k]`.
     made: [u32; 6],
+}
+
+/// What the last insertion to reach a facet found of it.
+#[derive(Debug, Clone, Copy, Default)]
+struct Mark {
+    /// The insertion (its epoch).
+    epoch: u32,
+    /// Whether the point saw it.
+    seen: bool,
+    /// Its neighbours seen, while it is unseen (horizon ridges that point at it).
+    seen_around: u8,
+    /// How far the point was beyond its plane, `n^T p - d`.
+    excess: f64,
 }
 
 /// The hull.
@@ -76,14 +92,24 @@ pub struct Hull {
     scale: f64,
     /// Facets alive.
     alive_count: usize,
-    /// Per facet, the last insertion that classified it, whether it was seen, and how far the
-    /// point was beyond its plane (`n^T p - d`).
-    seen: Vec<(u32, bool, f64)>,
+    /// Per facet, what the last insertion to classify it found.
+    seen: Vec<Mark>,
     epoch: u32,
     /// Buffers of [`Hull::insert`], kept between insertions.
     visible: Vec<u32>,
     horizon: Vec<(u32, usize)>,
     repointed: Vec<(u32, usize, u32)>,
+}
+
+/// The slot of vertex `x` in `v`, found without branches.
+fn slot_of(v: &[u32; 6], x: u32) -> Option<usize> {
+    let mut at = 6;
+    for (q, &y) in v.iter().enumerate().rev() {
+        if y == x {
+            at = q;
+        }
+    }
+    (at < 6).then_some(at)
 }
 
 /// The unit normal and offset of the hyperplane through six points, oriented away from
@@ -148,7 +174,7 @@ fn plane(p: &[V6; 6], interior: &V6) -> Option<(V6, f64)> {
 pub struct Arena {
     points: Vec<V6>,
     facets: Vec<Facet>,
-    seen: Vec<(u32, bool, f64)>,
+    seen: Vec<Mark>,
     visible: Vec<u32>,
     horizon: Vec<(u32, usize)>,
     repointed: Vec<(u32, usize, u32)>,
@@ -186,6 +212,8 @@ impl Hull {
             // Across the ridge opposite v[k] (the ridge omitting `omit` and v[k]) lies the facet
             // that omits v[k].
             let nbr: [u32; 6] = v;
+            // In the facet omitting g, `omit` sits one slot lower past g.
+            let back: [u8; 6] = v.map(|g| (omit - u32::from(omit > g)) as u8);
             let Some((n, d)) = plane(&v.map(|i| points[i as usize]), &interior) else {
                 arena.facets = facets;
                 return Err(Box::new((arena, HullError::Degenerate)));
@@ -193,6 +221,7 @@ impl Hull {
             facets.push(Facet {
                 v,
                 nbr,
+                back,
                 n,
                 d,
                 alive: true,
@@ -200,7 +229,7 @@ impl Hull {
             });
         }
         arena.points.extend_from_slice(&points);
-        arena.seen.resize(facets.len(), (0, false, 0.0));
+        arena.seen.resize(facets.len(), Mark::default());
         Ok(Hull {
             alive_count: 7,
             scale: points.iter().map(norm).fold(0.0, f64::max),
@@ -225,7 +254,7 @@ impl Hull {
     /// Whether facet `f` was seen by the insertion of this `epoch`.
     fn is_seen(&self, f: u32, epoch: u32) -> bool {
         let s = self.seen[f as usize];
-        s.0 == epoch && s.1
+        s.epoch == epoch && s.seen
     }
 
     /// The alive facets.
@@ -272,7 +301,12 @@ impl Hull {
         horizon.clear();
         visible.push(start);
         let fs = &self.facets[start as usize];
-        self.seen[start as usize] = (epoch, true, dot(&fs.n, &p) - fs.d);
+        self.seen[start as usize] = Mark {
+            epoch,
+            seen: true,
+            seen_around: 0,
+            excess: dot(&fs.n, &p) - fs.d,
+        };
         let threshold = SEE_TOL * (norm(&p) + self.scale);
         let mut i = 0;
         while i < visible.len() {
@@ -280,20 +314,24 @@ impl Hull {
             i += 1;
             for k in 0..6 {
                 let g = self.facets[f as usize].nbr[k];
-                match self.seen[g as usize] {
-                    (e, true, _) if e == epoch => {}
-                    (e, false, _) if e == epoch => horizon.push((f, k)),
-                    _ => {
-                        let fg = &self.facets[g as usize];
-                        let excess = dot(&fg.n, &p) - fg.d;
-                        if excess > threshold {
-                            self.seen[g as usize] = (epoch, true, excess);
-                            visible.push(g);
-                        } else {
-                            self.seen[g as usize] = (epoch, false, excess);
-                            horizon.push((f, k));
-                        }
+                let mark = &mut self.seen[g as usize];
+                if mark.epoch != epoch {
+                    let fg = &self.facets[g as usize];
+                    let excess = dot(&fg.n, &p) - fg.d;
+                    *mark = Mark {
+                        epoch,
+                        seen: excess > threshold,
+                        seen_around: 0,
+                        excess,
+                    };
+                    if mark.seen {
+                        visible.push(g);
+                        continue;
                     }
+                }
+                if !mark.seen {
+                    mark.seen_around += 1;
+                    horizon.push((f, k));
                 }
             }
         }
@@ -301,34 +339,20 @@ impl Hull {
         // leave a hole in the seen region (round-off, near coplanar: the unseen facets of a
         // convex hull are one disk): it is seen too, and the horizon taken again.
         let others_unseen = self.alive_count > visible.len() + 1;
-        let holes: Vec<u32> = horizon
-            .iter()
-            .map(|&(f, k)| self.facets[f as usize].nbr[k])
-            .filter(|&g| {
-                others_unseen
-                    && self.facets[g as usize]
-                        .nbr
-                        .iter()
-                        .all(|&x| self.is_seen(x, epoch))
-            })
-            .collect();
-        if !holes.is_empty() {
-            for &g in &holes {
-                if !self.is_seen(g, epoch) {
-                    self.seen[g as usize].0 = epoch;
-                    self.seen[g as usize].1 = true;
+        let before = visible.len();
+        if others_unseen {
+            for &(f, k) in &horizon {
+                let g = self.facets[f as usize].nbr[k];
+                let mark = &mut self.seen[g as usize];
+                if !mark.seen && mark.seen_around == 6 {
+                    mark.seen = true;
                     visible.push(g);
                 }
             }
+        }
+        if visible.len() > before {
+            // A hole's neighbours are all seen, so it adds no horizon ridge of its own.
             horizon.retain(|&(f, k)| !self.is_seen(self.facets[f as usize].nbr[k], epoch));
-            for &g in &holes {
-                for k in 0..6 {
-                    let x = self.facets[g as usize].nbr[k];
-                    if !self.is_seen(x, epoch) {
-                        horizon.push((g, k));
-                    }
-                }
-            }
         }
         // One new facet per horizon ridge: the ridge and p, p where the old facet had the
         // vertex the ridge omits, so the neighbour across from p is the unseen facet.
@@ -347,7 +371,7 @@ impl Hull {
             // weights are nonnegative, so it points outwards). Computed from the six points where
             // that loses digits.
             let (nf_, ng) = (&old.n, &self.facets[g as usize].n);
-            let (ef, eg) = (self.seen[f as usize].2, self.seen[g as usize].2);
+            let (ef, eg) = (self.seen[f as usize].excess, self.seen[g as usize].excess);
             let mut n: V6 = std::array::from_fn(|r| -eg * nf_[r] + ef * ng[r]);
             let len = norm(&n);
             let mut plane_of = None;
@@ -371,21 +395,22 @@ impl Hull {
             };
             let mut nbr = [u32::MAX; 6];
             nbr[k] = g;
+            let back_slot = old.back[k];
+            let mut back = [u8::MAX; 6];
+            back[k] = back_slot;
             self.facets.push(Facet {
                 v,
                 nbr,
+                back,
                 n,
                 d,
                 alive: true,
                 made: [u32::MAX; 6],
             });
-            self.seen.push((0, false, 0.0));
+            self.seen.push(Mark::default());
             self.facets[f as usize].made[k] = nf;
-            let back = self.facets[g as usize]
-                .nbr
-                .iter()
-                .position(|&x| x == f)
-                .ok_or(HullError::Topology)?;
+            // g's slot back keeps its value: the new facet puts g in slot k, as f did.
+            let back = usize::from(back_slot);
             repointed.push((g, back, f));
             self.facets[g as usize].nbr[back] = nf;
         }
@@ -417,12 +442,8 @@ impl Hull {
                     // In `next`, the vertex kept (v[keep] of `at`) is the one to cross next, and
                     // the vertex of `next` not in `at` is the new "kept" one.
                     let kept_vertex = self.facets[at as usize].v[keep];
-                    let nv = self.facets[next as usize].v;
-                    let Some(c) = nv.iter().position(|&x| x == kept_vertex) else {
-                        result = Err(HullError::Topology);
-                        break 'link;
-                    };
-                    let Some(o) = (0..6).find(|&q| self.facets[next as usize].nbr[q] == at) else {
+                    let o = usize::from(self.facets[at as usize].back[cross]);
+                    let Some(c) = slot_of(&self.facets[next as usize].v, kept_vertex) else {
                         result = Err(HullError::Topology);
                         break 'link;
                     };
@@ -439,7 +460,9 @@ impl Hull {
                 }
                 let slot = keep;
                 self.facets[nf as usize].nbr[s] = other;
+                self.facets[nf as usize].back[s] = slot as u8;
                 self.facets[other as usize].nbr[slot] = nf;
+                self.facets[other as usize].back[slot] = s as u8;
             }
         }
         if result.is_ok() {
