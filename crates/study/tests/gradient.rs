@@ -1,6 +1,6 @@
 //! The gradient of `s` ([`sfc_core::gradient`]) against central finite differences of each
 //! method's own `s`, on seeded grasps of 3 to 6 contacts of mixed models: polar and l1lp on
-//! `J = 6, K = 2`, and the exact solver (certified to 1e-12, [`tight_exact`]). Each parameter is
+//! `J = 6, K = 2`, and the exact solver (certified to 1e-13, [`tight_exact`]). Each parameter is
 //! a field of the scenario file as written (the wrench, each position, each normal with the
 //! tangent held as given, `mu`, `mu_s`), moved by steps from [`STEP`] of its kind's size (the
 //! wrench's size, the grasp's characteristic length, 1 for the unit normal, `mu` or `mu_s`)
@@ -26,7 +26,7 @@ const MAX_RATIO: f64 = 100.0;
 const STEP: f64 = 1e-4;
 
 /// How closely (relative to the kind's scale) two successive central differences must agree for
-/// the longer step's to stand: about the round-off of `s` (1e-13 of it) over the shorter step.
+/// their extrapolation to stand: about the round-off of `s` (1e-13 of it) over the shorter step.
 const AGREE: f64 = 1e-7;
 
 /// The floor of a component's error, relative to the kind's scale: the finite differences'
@@ -61,13 +61,13 @@ fn solve(method: Method, contacts: &[Contact], w: &Wrench) -> Option<Distributio
     }
 }
 
-/// The exact solver certified to `1e-12` in place of its default `GAP_TOL = 1e-9`, so that the
-/// finite differences resolve components down to `1e-12 / step` of their scale.
+/// The exact solver certified to `1e-13` in place of its default `GAP_TOL = 1e-9`, so that the
+/// finite differences resolve components down to `1e-13 / step` of their scale.
 fn tight_exact() -> sfc_socp::native::Settings {
     sfc_socp::native::Settings {
-        gap_tol: 1e-12,
-        feas_tol: 1e-12,
-        projected_tol: 8e-12,
+        gap_tol: 1e-13,
+        feas_tol: 1e-13,
+        projected_tol: 8e-13,
         ..sfc_socp::native::Settings::default()
     }
 }
@@ -181,16 +181,21 @@ struct Tally {
     /// Of `degenerate`, those near the edge of force closure.
     near_edge: usize,
     components: usize,
+    /// Components whose finite differences could not be formed (a moved grasp's solve ended
+    /// without an optimum), not compared.
+    skipped: usize,
     within_1e6: usize,
     beyond_1e4: usize,
     worst: f64,
 }
 
-/// The central difference of `at` at the first of the steps `h`, `h / 10`, `h / 100` that
-/// agrees with the next shorter one to `agree` of `scale`, else Richardson's extrapolation
-/// `d(h / 10) + (d(h / 10) - d(h)) / 99` of the pair that agrees best (a central difference errs
-/// by `O(h^2)`): a fixed step is either too long where `s` bends sharply (an exact optimum whose
-/// dual point is nearly free) or too short for the solve's round-off.
+/// Richardson's extrapolation `d(h / 10) + (d(h / 10) - d(h)) / 99` of the central differences
+/// `d` at the first pair of the steps `h`, `h / 10`, `h / 100`, `h / 1000` that agree to
+/// `agree` of `scale`, else of the pair that agrees best. A central difference errs by
+/// `O(h^2)`, which the extrapolation removes: where `s` bends sharply (an exact optimum whose
+/// dual point is nearly free) two steps can agree to `agree` while the longer one is still off
+/// by their difference, and a fixed step short enough for the bend is too short for the solve's
+/// round-off.
 fn finite_difference(
     at: impl Fn(f64) -> Option<f64>,
     h: f64,
@@ -205,11 +210,12 @@ fn finite_difference(
         h /= 10.0;
         let next = central(h)?;
         let change = (next - last).abs();
+        let extrapolated = next + (next - last) / 99.0;
         if change <= agree * scale {
-            return Some(last);
+            return Some(extrapolated);
         }
         if change < best.0 {
-            best = (change, next + (next - last) / 99.0);
+            best = (change, extrapolated);
         }
         last = next;
     }
@@ -282,6 +288,7 @@ fn check(method: Method, want: usize) -> Tally {
                 Some(solve(method, &c, &w)?.s)
             };
             let Some(fd) = finite_difference(at, h, scale, AGREE) else {
+                t.skipped += 1;
                 continue;
             };
             let err = (analytic - fd).abs() / fd.abs().max(FLOOR * scale);
@@ -310,10 +317,8 @@ fn holds(method: Method) {
     eprintln!("{method:?}: {t:?}");
     assert!(t.grasps - t.degenerate >= 500, "{t:?}");
     assert!(t.within_1e6 * 100 >= 95 * t.components, "{t:?}");
-    // Measured: no component beyond 1e-4 for polar and l1lp, one of 21 838 for the exact solver
-    // (1.5e-4, a normal's derivative on a sharply bent optimum).
-    assert!(t.beyond_1e4 * 10_000 <= t.components, "{t:?}");
-    assert!(t.worst <= 1e-3, "{t:?}");
+    assert_eq!(t.beyond_1e4, 0, "{t:?}");
+    assert_eq!(t.skipped, 0, "{t:?}");
 }
 
 #[test]
