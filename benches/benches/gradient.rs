@@ -4,12 +4,9 @@
 //! of degeneracy that `sfc solve --gradient` adds.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use sfc_core::gradient::{degenerate_exact, degenerate_linearized, gradient};
+use sfc_core::gradient::{TIGHT, degenerate_exact, gradient};
 use sfc_core::{Distributor, Grasp, Linearization, Model, Wrench};
 use sfc_scenarios::{flask, generate};
-
-/// The tolerance `sfc solve --gradient` uses for degeneracy.
-const TIGHT: f64 = 1e-7;
 
 fn workloads() -> Vec<(&'static str, Vec<sfc_core::Contact>, Vec<Wrench>)> {
     let model = Model::soft_linear(0.2, 0.4).expect("valid");
@@ -37,7 +34,7 @@ fn bench(c: &mut Criterion) {
         group.throughput(Throughput::Elements(wrenches.len() as u64));
         let grasp = Grasp::new(contacts.clone(), Linearization::new(10, 1).expect("valid"))
             .expect("the flask");
-        let mut polar = sfc_polar::Polar::new(grasp.clone());
+        let mut polar = sfc_polar::Polar::new(grasp);
         let mut exact = sfc_socp::Native::new(contacts.clone());
         // Every answer checked once: the gradient exists on every point.
         for w in &wrenches {
@@ -61,8 +58,9 @@ fn bench(c: &mut Criterion) {
                     if let Ok(d) = polar.distribute(w)
                         && let Some(u) = d.dual
                     {
+                        // The polar method's own verdict, as `sfc solve --gradient` reads it.
                         let g = gradient(&contacts, &d.forces, &u);
-                        let flag = degenerate_linearized(&grasp, w, &u, TIGHT);
+                        let flag = d.degenerate.unwrap_or(true);
                         total += g.wrench[0] + f64::from(u8::from(flag));
                     }
                 }

@@ -292,8 +292,9 @@ struct Gradients {
 }
 
 /// A load within this of 1, or a force within this of zero relative to `s`, makes an optimum
-/// degenerate ([`sfc_core::gradient::degenerate_linearized`], `degenerate_exact`).
-pub const GRADIENT_TIGHT: f64 = 1e-7;
+/// degenerate ([`sfc_core::gradient::degenerate_linearized`], `degenerate_exact`, and the polar
+/// method's own verdict, [`Distribution::degenerate`]).
+pub const GRADIENT_TIGHT: f64 = sfc_core::gradient::TIGHT;
 
 impl Gradients {
     /// The gradient of the optimum `d` for `w`, and whether it is degenerate; `None` without a
@@ -304,9 +305,12 @@ impl Gradients {
             None => d.dual?,
         };
         let grad = sfc_core::gradient::gradient(&self.contacts, &d.forces, &u);
-        let degenerate = match &self.grasp {
-            Some(g) => sfc_core::gradient::degenerate_linearized(g, w, &u, GRADIENT_TIGHT),
-            None => {
+        // The method's own verdict where it gives one (the polar method, from its vertex), else
+        // the answer's.
+        let degenerate = match (d.degenerate, &self.grasp) {
+            (Some(flag), _) => flag,
+            (None, Some(g)) => sfc_core::gradient::degenerate_linearized(g, w, &u, GRADIENT_TIGHT),
+            (None, None) => {
                 sfc_core::gradient::degenerate_exact(&self.contacts, &d.forces, &u, GRADIENT_TIGHT)
             }
         };

@@ -34,6 +34,13 @@ pub struct Distribution {
     /// [`crate::exact_lower_bound`] turns it into a bound with its round-off bounded. `None`
     /// where the method gives none.
     pub dual: Option<Wrench>,
+    /// Whether the optimum is degenerate at [`crate::gradient::TIGHT`] (its forces or its dual
+    /// point not unique, or not strictly complementary), so that [`crate::gradient::gradient`]
+    /// gives one subgradient of `s`: the method's own verdict, read off its optimal vertex,
+    /// where it gives one (the polar method). `None` elsewhere:
+    /// [`crate::gradient::degenerate_linearized`] and [`crate::gradient::degenerate_exact`]
+    /// decide it from the answer.
+    pub degenerate: Option<bool>,
 }
 
 /// Why a method returned no forces.

@@ -10,6 +10,11 @@
 
 use crate::{Contact, ContactForce, Grasp, Model, Vec3, Wrench};
 
+/// A load within this of 1, or a force within this of zero (relative to the largest, or to `s`),
+/// makes an optimum degenerate: the tolerance of `sfc solve --gradient`'s `"subgradient"` flag
+/// and of [`crate::Distribution::degenerate`].
+pub const TIGHT: f64 = 1e-7;
+
 /// The derivative of `s` with respect to each field of a scenario file, as written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gradient {
@@ -40,7 +45,6 @@ pub struct ContactGradient {
 pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gradient {
     let uf = Vec3::new(u[0], u[1], u[2]);
     let um = Vec3::new(u[3], u[4], u[5]);
-    let uv: [f64; 6] = std::array::from_fn(|i| u[i]);
     let per_contact = contacts.iter().zip(forces).map(|(c, f)| {
         let [f_n, f_o, f_t, f_s] = *f;
         let world = c.normal() * f_n + c.o() * f_o + c.t() * f_t;
@@ -49,7 +53,13 @@ pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gr
         let v = uf + um.cross(c.position());
         let a_n = -(v * f_n + um * f_s);
         let (a_o, a_t) = (-(v * f_o), -(v * f_t));
-        let d = c.dual(&uv);
+        // `g = G_i^T u` ([`Contact::dual`]): each frame vector's load is `d . v`.
+        let d = [
+            c.normal().dot(&v),
+            c.o().dot(&v),
+            c.t().dot(&v),
+            c.normal().dot(&um),
+        ];
         let (mu, mu_s) = match *c.model() {
             Model::Frictionless => (None, None),
             Model::Point { mu } => (Some(mu), None),

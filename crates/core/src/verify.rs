@@ -188,6 +188,7 @@ mod tests {
             forces: vec![[f0, 0.0, 0.0, 0.0], [f1, 0.0, 0.0, 0.0]],
             counters: Default::default(),
             dual: None,
+            degenerate: None,
         }
     }
 

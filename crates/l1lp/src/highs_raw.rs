@@ -83,6 +83,7 @@ impl Distributor for HighsRaw {
                 forces: vec![[0.0; 4]; self.grasp.contacts().len()],
                 counters: Counters::default(),
                 dual: None,
+                degenerate: None,
             });
         }
         let mut pb = RowProblem::default();
@@ -136,6 +137,7 @@ impl Distributor for HighsRaw {
                     forces: self.grasp.forces_from_lambda(&lambda),
                     counters: Counters::default(),
                     dual: None,
+                    degenerate: None,
                 })
             }
             HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {

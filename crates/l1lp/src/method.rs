@@ -29,6 +29,7 @@ impl Decision {
             forces,
             counters,
             dual: None,
+            degenerate: None,
         })
     }
 }
@@ -128,6 +129,7 @@ impl<B: Backend> Distributor for L1lp<B> {
                 forces: vec![[0.0; 4]; self.grasp.contacts().len()],
                 counters: Counters::default(),
                 dual: None,
+                degenerate: None,
             });
         }
         let q = Query {

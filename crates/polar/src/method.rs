@@ -472,6 +472,22 @@ impl Polar {
         }
     }
 
+    /// Whether the optimum just found is degenerate ([`Distribution::degenerate`]): it is unique
+    /// and strictly complementary exactly when six columns are within
+    /// [`sfc_core::gradient::TIGHT`] of the plane `w^T u_b = 1` (then they are the vertex's basis,
+    /// independent, and the only columns the forces can use) and each carries a force above
+    /// `TIGHT` of the largest. A rank-deficient `W` has no vertex: always degenerate.
+    fn degenerate(&mut self) -> bool {
+        let top = self.lambda.iter().map(|&(_, l)| l).fold(0.0, f64::max);
+        self.space.is_some()
+            || self.lp.near_face() != 6
+            || self.lambda.len() != 6
+            || self
+                .lambda
+                .iter()
+                .any(|&(_, l)| l.is_nan() || l <= sfc_core::gradient::TIGHT * top)
+    }
+
     fn failed(&self, detail: String) -> DistributeError {
         DistributeError::Failed {
             method: self.name.clone(),
@@ -552,6 +568,7 @@ impl Distributor for Polar {
         // wrench's dual units.
         let forces = self.grasp.forces_from_sparse(self.lambda.iter().copied());
         let s = forces.iter().map(|f| f[0]).sum();
+        let degenerate = self.degenerate();
         let (u, scale) = (self.lp.u(), self.lp.scale());
         Ok(Distribution {
             s,
@@ -562,6 +579,7 @@ impl Distributor for Polar {
                 step4_corrections: u64::from(corrected),
             },
             dual: Some(Wrench::from_fn(|i, _| scale[i] * u[i])),
+            degenerate: Some(degenerate),
         })
     }
 }

@@ -260,6 +260,7 @@ impl Clarabel {
                 forces: vec![[0.0; 4]; m],
                 counters: Counters::default(),
                 dual: None,
+                degenerate: None,
             }));
         }
         let rhs = rhs.values;
@@ -301,6 +302,7 @@ impl Clarabel {
             forces,
             counters,
             dual: Some(dual),
+            degenerate: None,
         }))
     }
 }

@@ -268,6 +268,8 @@ pub struct PolarLp {
     face_valid: bool,
     /// `max_j w_j^T u - 1` over all columns, computed with the face (Step 3's pass).
     violation: f64,
+    /// The columns with `w_j^T u >= 1 - sfc_core::gradient::TIGHT`, counted in the same pass.
+    near: usize,
     /// Solves whose walk ended at an infeasible `u` and were repaired by the primal simplex.
     repairs: u64,
     /// Ratio-test buffers (step and pivot per column), reused between passes.
@@ -339,6 +341,7 @@ impl PolarLp {
             face: Vec::new(),
             face_valid: false,
             violation: 0.0,
+            near: 0,
             repairs: 0,
             steps: Vec::new(),
             pivots_buf: Vec::new(),
@@ -856,6 +859,13 @@ impl PolarLp {
         })
     }
 
+    /// The columns with `w_j^T u >= 1 - sfc_core::gradient::TIGHT` at the current point (counted
+    /// with [`PolarLp::face`]).
+    pub fn near_face(&mut self) -> usize {
+        self.face();
+        self.near
+    }
+
     /// Step 3: the columns on the supporting hyperplane `H = {w : u_b^T w = 1}`, i.e. with
     /// `1 - w_j^T u_b` within [`Settings::face_tol`] of zero. Cached until `u_b` moves.
     pub fn face(&mut self) -> &[usize] {
@@ -865,6 +875,7 @@ impl PolarLp {
             let [r0, r1, r2, r3, r4, r5] = &self.rows;
             self.face.clear();
             let mut worst = f64::NEG_INFINITY;
+            let mut near = 0;
             for j in 0..r0.len() {
                 let b = r0[j] * u[0]
                     + r1[j] * u[1]
@@ -873,11 +884,13 @@ impl PolarLp {
                     + r4[j] * u[4]
                     + r5[j] * u[5];
                 worst = worst.max(b);
+                near += usize::from(1.0 - b <= sfc_core::gradient::TIGHT);
                 if 1.0 - b <= tol {
                     self.face.push(j);
                 }
             }
             self.violation = worst - 1.0;
+            self.near = near;
             self.face_valid = true;
         }
         &self.face

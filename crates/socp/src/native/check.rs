@@ -118,6 +118,7 @@ impl Native {
                     forces,
                     counters,
                     dual: Some(dual),
+                    degenerate: None,
                 })
             }
             _ => {

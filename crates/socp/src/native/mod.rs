@@ -378,6 +378,7 @@ impl Distributor for Native {
                     forces: vec![[0.0; 4]; self.contacts.len()],
                     counters: Counters::default(),
                     dual: Some(Wrench::zeros()),
+                    degenerate: None,
                 })
             }
         }
