@@ -234,6 +234,9 @@ struct QualityFlags {
     /// L (mm) of the wrench norm |(f, m / L)| (default: the grasp's characteristic length).
     #[arg(long, allow_negative_numbers = true)]
     length: Option<f64>,
+    /// Q1's derivative with respect to each contact's position, normal, mu and mu_s ("grad").
+    #[arg(long)]
+    gradient: bool,
 }
 
 impl QualityFlags {
@@ -244,6 +247,7 @@ impl QualityFlags {
             exact: self.exact,
             tolerance: self.tolerance,
             length: self.length,
+            gradient: self.gradient,
         }
     }
 }

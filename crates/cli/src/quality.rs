@@ -3,7 +3,8 @@
 
 use crate::input::{Failure, grasp, input, linearization};
 use serde_json::{Value, json};
-use sfc_core::Contact;
+use sfc_core::gradient::{Gradient, TIGHT, degenerate_exact};
+use sfc_core::{Contact, Distributor, Grasp, Wrench};
 use sfc_quality::{Cones, Margin, QualityError, Scale};
 use std::time::Instant;
 
@@ -20,6 +21,8 @@ pub struct QualitySpec {
     pub tolerance: f64,
     /// `L` of the wrench norm `|(f, m / L)|` (`None`: the grasp's characteristic length).
     pub length: Option<f64>,
+    /// Q1's derivative with respect to each contact's fields ([`q1_gradient`]).
+    pub gradient: bool,
 }
 
 /// The default tolerance of the exact bracket.
@@ -84,7 +87,7 @@ pub fn quality_report(contacts: &[Contact], spec: &QualitySpec) -> Result<Value,
             sfc_quality::friction_margin(contacts, Cones::Exact, Scale::Spin).map_err(failed)?,
         );
         let margin_ns = start.elapsed().as_nanos() as f64;
-        return Ok(json!({
+        let mut report = json!({
             "q1_lower": q.q1_lower,
             "q1_upper": q.q1_upper,
             "length": q.length,
@@ -103,7 +106,14 @@ pub fn quality_report(contacts: &[Contact], spec: &QualitySpec) -> Result<Value,
             "queries": q.work.queries,
             "time_ns": time_ns,
             "margin_time_ns": margin_ns,
-        }));
+        });
+        if spec.gradient {
+            let grad = q
+                .force_closure
+                .then(|| q1_gradient(contacts, None, &q.worst_wrench, q.length, spec.length));
+            add_gradient(&mut report, grad.flatten());
+        }
+        return Ok(report);
     }
     let start = Instant::now();
     let q = sfc_quality::linearized(&g, spec.length).map_err(failed)?;
@@ -115,7 +125,7 @@ pub fn quality_report(contacts: &[Contact], spec: &QualitySpec) -> Result<Value,
     let (_, mu_s) =
         margin(sfc_quality::friction_margin(contacts, cones, Scale::Spin).map_err(failed)?);
     let margin_ns = start.elapsed().as_nanos() as f64;
-    Ok(json!({
+    let mut report = json!({
         "q1": q.q1,
         "length": q.length,
         "worst_wrench": wrench(&q.worst_wrench),
@@ -131,5 +141,80 @@ pub fn quality_report(contacts: &[Contact], spec: &QualitySpec) -> Result<Value,
         "queries": q.work.queries,
         "time_ns": time_ns,
         "margin_time_ns": margin_ns,
-    }))
+    });
+    if spec.gradient {
+        let grad = q
+            .force_closure
+            .then(|| q1_gradient(contacts, Some(&g), &q.worst_wrench, q.length, spec.length))
+            .flatten()
+            .map(|(g, degenerate)| (g, degenerate || q.tied));
+        add_gradient(&mut report, grad);
+    }
+    Ok(report)
+}
+
+/// Q1's gradient ([`sfc_core::gradient::q1_gradient`]) from the least-`s` optimum at the worst
+/// unit wrench: the polar method's on `grasp`'s cones (whose own verdict says whether it is
+/// degenerate), or without a grasp the exact solver's, at the exact bracket's worst wrench (its
+/// `s` there is `1 / Q1` to the bracket's width). With whether it is only a subgradient; `None`
+/// where the solve gives no optimum with a dual point.
+pub fn q1_gradient(
+    contacts: &[Contact],
+    grasp: Option<&Grasp>,
+    worst: &Wrench,
+    length: f64,
+    given: Option<f64>,
+) -> Option<(Gradient, bool)> {
+    let (d, degenerate) = match grasp {
+        Some(g) => {
+            let d = sfc_polar::Polar::new(g.clone()).distribute(worst).ok()?;
+            let flag = d.degenerate.unwrap_or(true);
+            (d, flag)
+        }
+        None => {
+            let d = sfc_socp::Native::new(contacts.to_vec())
+                .distribute(worst)
+                .ok()?;
+            let flag = degenerate_exact(contacts, &d.forces, d.dual.as_ref()?, TIGHT);
+            (d, flag)
+        }
+    };
+    let u = d.dual?;
+    (d.s > 0.0).then(|| {
+        let g = sfc_core::gradient::q1_gradient(
+            contacts,
+            &d.forces,
+            &u,
+            worst,
+            1.0 / d.s,
+            length,
+            given.is_none(),
+        );
+        (g, degenerate)
+    })
+}
+
+/// `"grad"` (the derivative of Q1 with respect to each contact's fields, null where the grasp is
+/// not force closure) and, where the optimum behind it is degenerate, `"gradient":
+/// "subgradient"`.
+fn add_gradient(report: &mut Value, grad: Option<(Gradient, bool)>) {
+    let Value::Object(map) = report else {
+        return;
+    };
+    let (value, sub) = match grad {
+        Some((g, degenerate)) => (
+            json!({
+                "position": g.contacts.iter().map(|c| c.position).collect::<Vec<_>>(),
+                "normal": g.contacts.iter().map(|c| c.normal).collect::<Vec<_>>(),
+                "mu": g.contacts.iter().map(|c| c.mu).collect::<Vec<_>>(),
+                "mu_s": g.contacts.iter().map(|c| c.mu_s).collect::<Vec<_>>(),
+            }),
+            degenerate,
+        ),
+        None => (Value::Null, false),
+    };
+    map.insert("grad".to_string(), value);
+    if sub {
+        map.insert("gradient".to_string(), json!("subgradient"));
+    }
 }

@@ -80,6 +80,49 @@ pub fn gradient(contacts: &[Contact], forces: &[ContactForce], u: &Wrench) -> Gr
     }
 }
 
+/// The derivative of a grasp's Q1 (Ferrari and Canny's, moments over `length`) with respect to
+/// each contact's fields, from the least-`s` optimum at its worst unit wrench `worst` (forces
+/// `forces`, dual point `u`, `s(worst) = 1 / q1`). `Q1 = 1 / max_{|(f, m / L)| = 1} s(w)`, so by
+/// the envelope theorem `dQ1 = -Q1^2 ds(worst)`, the worst wrench held ([`gradient`]). Where `L`
+/// is the grasp's characteristic length (`length_follows` true: `L^2` the mean of `|r_i|^2`), it
+/// moves with the positions as well: the worst wrench is `(z_f, L z_m)` for a fixed unit `z`,
+/// so `ds/dL = -u_m . worst_m / L`, and `dL/dr_i = r_i / (m L)`. The `wrench` entry is zero (Q1
+/// depends on no wrench).
+pub fn q1_gradient(
+    contacts: &[Contact],
+    forces: &[ContactForce],
+    u: &Wrench,
+    worst: &Wrench,
+    q1: f64,
+    length: f64,
+    length_follows: bool,
+) -> Gradient {
+    let of_s = gradient(contacts, forces, u);
+    let k = -q1 * q1;
+    let m = contacts.len().max(1) as f64;
+    // dQ1/dL = -Q1^2 ds/dL, spread over the positions by dL/dr_i.
+    let moment = (3..6).map(|i| u[i] * worst[i]).sum::<f64>();
+    let per_l = if length_follows {
+        k * (-moment / length) / (m * length)
+    } else {
+        0.0
+    };
+    let contacts = contacts
+        .iter()
+        .zip(of_s.contacts)
+        .map(|(c, g)| ContactGradient {
+            position: std::array::from_fn(|i| k * g.position[i] + per_l * c.position()[i]),
+            normal: g.normal.map(|x| k * x),
+            mu: g.mu.map(|x| k * x),
+            mu_s: g.mu_s.map(|x| k * x),
+        })
+        .collect();
+    Gradient {
+        wrench: [0.0; 6],
+        contacts,
+    }
+}
+
 /// Whether the optimum of LP (24) at `u` on the linearized `grasp` is degenerate, so that the
 /// gradient is only a subgradient: it is unique and strictly complementary exactly when six
 /// primitive wrenches are tight at `u` (`w_j^T u >= 1 - tight`), they are independent, and the

@@ -304,6 +304,7 @@ impl PyGrasp {
     }
 
     /// `sfc quality`'s report as JSON text.
+    #[allow(clippy::too_many_arguments)]
     fn quality_json(
         &self,
         py: Python<'_>,
@@ -312,8 +313,9 @@ impl PyGrasp {
         exact: bool,
         tolerance: f64,
         length: Option<f64>,
+        gradient: bool,
     ) -> PyResult<String> {
-        let spec = quality_spec(j, k, exact, tolerance, length).map_err(raise)?;
+        let spec = quality_spec(j, k, exact, tolerance, length, gradient).map_err(raise)?;
         py.detach(|| sfc_cli::quality_report(&self.contacts, &spec))
             .map(|v| v.to_string())
             .map_err(raise)
@@ -540,6 +542,7 @@ fn quality_spec(
     exact: bool,
     tolerance: f64,
     length: Option<f64>,
+    gradient: bool,
 ) -> Result<sfc_cli::QualitySpec, Failure> {
     let spec = sfc_cli::QualitySpec {
         j: count("--j", j)?,
@@ -547,6 +550,7 @@ fn quality_spec(
         exact,
         tolerance,
         length,
+        gradient,
     };
     spec.validate()?;
     Ok(spec)
@@ -589,7 +593,7 @@ fn on_threads<T: Send>(
 /// `sfc quality` for many grasps at once, in parallel (rayon), the GIL released: one report (JSON
 /// text) per grasp, in order.
 #[pyfunction]
-#[pyo3(signature = (grasps, j, k, exact, tolerance, length, threads))]
+#[pyo3(signature = (grasps, j, k, exact, tolerance, length, gradient, threads))]
 #[allow(clippy::too_many_arguments)]
 fn quality_many(
     py: Python<'_>,
@@ -599,9 +603,10 @@ fn quality_many(
     exact: bool,
     tolerance: f64,
     length: Option<f64>,
+    gradient: bool,
     threads: Option<i64>,
 ) -> PyResult<Vec<String>> {
-    let spec = quality_spec(j, k, exact, tolerance, length).map_err(raise)?;
+    let spec = quality_spec(j, k, exact, tolerance, length, gradient).map_err(raise)?;
     let threads = threads_arg(threads)?;
     let reports: Result<Vec<String>, Failure> = py.detach(|| {
         let all = || {

@@ -59,6 +59,11 @@ pub enum Depth {
         facets: usize,
         /// Support queries.
         queries: usize,
+        /// Where `tolerance` is at most `TIE` (a polytope, solved exactly): whether another facet
+        /// of `T`, with a normal of its own, lies within `TIE` of the nearest and its plane
+        /// supports `Q` as closely, so that the nearest direction is not unique (a symmetric
+        /// grasp). Always `false` for a looser tolerance.
+        tied: bool,
     },
     /// The origin is on the boundary (or `Q` is flat): no wrench of `Q` has a positive component
     /// along `direction` (unit).
@@ -293,6 +298,53 @@ pub fn depth(q: &mut dyn Support, tolerance: f64, max_points: usize) -> Result<D
     })
 }
 
+/// Facets within this (relative) of the nearest, whose planes support `Q` as closely, tie with
+/// it: the round-off of a facet's distance is far below it.
+const TIE: f64 = 1e-9;
+
+/// Two unit normals closer than this are one direction (coplanar facets of a face that is not
+/// a simplex are kept apart).
+const SAME_NORMAL: f64 = 1e-7;
+
+/// At most this many facets are examined for a tie.
+const TIE_CHECKS: usize = 64;
+
+/// Whether a facet after the nearest (at `d`, normal `n`) in `queue`, within `tie` of `d`, has a
+/// normal of its own and a plane that supports `Q` within `tie` of `d`. Every direction in which
+/// `Q`'s boundary is as near as `d` is the normal of such a facet of `T`: `T` lies in `Q` and
+/// its every facet is at least `d` away, so where `h_Q` is `d`, `h_T` is too, and the facet
+/// through that nearest point of `T` has it as its foot.
+fn tied(
+    hull: &Hull,
+    queue: &mut BinaryHeap<Near>,
+    asker: &mut Asker<'_>,
+    d: f64,
+    n: &V6,
+    tie: f64,
+) -> bool {
+    let mut checked = 0;
+    while let Some(&Near(d2, f)) = queue.peek() {
+        if d2 > d * (1.0 + tie) || checked == TIE_CHECKS {
+            return false;
+        }
+        queue.pop();
+        let facet = &hull.facets[f as usize];
+        let apart = (0..6)
+            .map(|i| (facet.n[i] - n[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if !facet.alive || apart <= SAME_NORMAL {
+            continue;
+        }
+        checked += 1;
+        let (h, _) = asker.ask(&facet.n);
+        if h <= d * (1.0 + tie) {
+            return true;
+        }
+    }
+    false
+}
+
 /// The expansion: the nearest facet, refined until its plane supports `Q`.
 fn expand(
     hull: &mut Hull,
@@ -318,6 +370,9 @@ fn expand(
         if upper.0 <= d * (1.0 + tolerance) || !hull.sees(f, &w) {
             // The nearest facet's plane supports Q (to the tolerance, or to round-off: the
             // support point does not see it).
+            // Only a polytope's nearest facet is a face of `Q` whose ties mean anything; on a
+            // curved set every facet near the nearest supports it about as closely.
+            let tied = tolerance <= TIE && tied(hull, &mut queue, asker, d, &n, TIE);
             return Ok(Depth::Interior {
                 lower: d,
                 upper: upper.0.max(d),
@@ -325,6 +380,7 @@ fn expand(
                 points: hull.points.len(),
                 facets: hull.facets.len(),
                 queries: asker.queries,
+                tied,
             });
         }
         if hull.points.len() >= max_points {

@@ -100,6 +100,7 @@ pub fn exact(
             points,
             facets,
             queries,
+            ..
         } => ExactQ1 {
             q1_lower: lower,
             q1_upper: upper,

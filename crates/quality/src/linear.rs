@@ -24,6 +24,9 @@ pub struct Q1 {
     /// every primitive wrench has `w_ij^T u <= 1`, and `|(u_f, L u_m)| = 1 / q1`; it is the
     /// normal of the wrench space's nearest facet. `None` where the grasp is not force closure.
     pub vertex: Option<Wrench>,
+    /// Whether another direction is as near ([`crate::Depth::Interior`]'s `tied`): the worst
+    /// wrench is not unique, and Q1 has no derivative, only one-sided ones.
+    pub tied: bool,
     /// What the search cost.
     pub work: Work,
 }
@@ -102,6 +105,7 @@ pub fn linearized(grasp: &Grasp, length: Option<f64>) -> Result<Q1, QualityError
             points,
             facets,
             queries,
+            tied,
             ..
         } => Q1 {
             q1: lower,
@@ -109,6 +113,7 @@ pub fn linearized(grasp: &Grasp, length: Option<f64>) -> Result<Q1, QualityError
             worst_wrench: -wrench_of(&normal, length),
             force_closure: true,
             vertex: Some(dual_of(&normal.map(|v| v / lower), length)),
+            tied,
             work: Work {
                 points,
                 facets,
@@ -121,6 +126,7 @@ pub fn linearized(grasp: &Grasp, length: Option<f64>) -> Result<Q1, QualityError
             worst_wrench: -wrench_of(&direction, length),
             force_closure: false,
             vertex: None,
+            tied: false,
             work: Work {
                 queries,
                 ..Work::default()

@@ -335,3 +335,109 @@ fn the_l1lp_gradient_equals_finite_differences() {
 fn the_exact_gradient_equals_finite_differences() {
     holds(Method::Exact);
 }
+
+/// Q1 of the linearized cones (`J = 4, K = 1`), moments over `length` (`None`: the grasp's
+/// characteristic length, which moves with the positions).
+fn q1_of(contacts: &[Contact], length: Option<f64>) -> Option<f64> {
+    let g = Grasp::new(contacts.to_vec(), Linearization::new(4, 1).ok()?).ok()?;
+    let q = sfc_quality::linearized(&g, length).ok()?;
+    q.force_closure.then_some(q.q1)
+}
+
+/// Q1's gradient ([`sfc_core::gradient::q1_gradient`]) against central finite differences of
+/// Q1 itself, on seeded force-closure grasps, both with the characteristic length and with a
+/// fixed one: the polar method's optimum at the worst unit wrench, its `s` there `1 / Q1`.
+/// Optima the polar method flags degenerate, and grasps whose worst wrench ties with another, are
+/// counted, not compared.
+#[test]
+fn the_q1_gradient_equals_finite_differences() {
+    let mut t = Tally::default();
+    for seed in 0..400u64 {
+        if t.grasps - t.degenerate >= 120 {
+            break;
+        }
+        let mut rng = generate::rng(seed);
+        let mut spec = GraspSpec::new(
+            Shape::Sphere { radius: 40.0 },
+            3 + (seed % 3) as usize,
+            ModelKind::SoftElliptic,
+        );
+        spec.models = vec![
+            ModelKind::Point,
+            ModelKind::SoftLinear,
+            ModelKind::SoftElliptic,
+        ];
+        let Ok(contacts) = spec.sample(&mut rng).map(|sampled| {
+            sampled
+                .iter()
+                .filter_map(|c| {
+                    Contact::new(*c.position(), *c.normal(), Some(*c.o()), *c.model()).ok()
+                })
+                .collect::<Vec<_>>()
+        }) else {
+            continue;
+        };
+        let length = (seed % 2 == 1).then_some(55.0);
+        let Ok(g) = Grasp::new(contacts.clone(), Linearization::new(4, 1).expect("valid")) else {
+            continue;
+        };
+        let Ok(q) = sfc_quality::linearized(&g, length) else {
+            continue;
+        };
+        if !q.force_closure {
+            continue;
+        }
+        let Ok(d) = sfc_polar::Polar::new(g).distribute(&q.worst_wrench) else {
+            continue;
+        };
+        let Some(u) = d.dual else { continue };
+        t.grasps += 1;
+        if d.degenerate != Some(false) || q.tied {
+            t.degenerate += 1;
+            continue;
+        }
+        assert!(
+            (d.s * q.q1 - 1.0).abs() < 1e-9,
+            "seed {seed}: s {} q1 {}",
+            d.s,
+            q.q1
+        );
+        let grad = sfc_core::gradient::q1_gradient(
+            &contacts,
+            &d.forces,
+            &u,
+            &q.worst_wrench,
+            q.q1,
+            q.length,
+            length.is_none(),
+        );
+        let w = Wrench::zeros();
+        for (field, analytic, h, scale) in fields(&contacts, &q.worst_wrench, q.q1, &grad, STEP) {
+            if matches!(field, Field::Wrench(_)) {
+                continue;
+            }
+            let at = |h: f64| q1_of(&moved(&contacts, &w, field, h)?.0, length);
+            let Some(fd) = finite_difference(at, h, scale, AGREE) else {
+                t.skipped += 1;
+                continue;
+            };
+            let err = (analytic - fd).abs() / fd.abs().max(FLOOR * scale);
+            t.components += 1;
+            t.within_1e6 += usize::from(err <= 1e-6);
+            t.beyond_1e4 += usize::from(err > 1e-4);
+            if err > t.worst {
+                t.worst = err;
+                if err > 1e-4 {
+                    eprintln!(
+                        "Q1 seed {seed} {field:?}: analytic {analytic:e}, fd {fd:e}, error {err:e}"
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("Q1: {t:?}");
+    assert!(t.grasps - t.degenerate >= 120, "{t:?}");
+    assert!(t.within_1e6 * 100 >= 95 * t.components, "{t:?}");
+    assert_eq!(t.beyond_1e4, 0, "{t:?}");
+    assert_eq!(t.skipped, 0, "{t:?}");
+}

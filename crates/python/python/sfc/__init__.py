@@ -159,13 +159,20 @@ class Grasp:
         and `W`, the primitive wrenches (eq. 14), one row each."""
         return _json.loads(self._grasp.inspect_json(_index("--j", j), _index("--k", k)))
 
-    def quality(self, j=10, k=2, exact=False, tolerance=1e-3, length=None):
+    def quality(self, j=10, k=2, exact=False, tolerance=1e-3, length=None, gradient=False):
         """`sfc quality`'s report as a dict: Ferrari and Canny's Q1 of the grasp (the radius of the
         largest ball of wrenches, moments over `length` mm, that total normal force 1 resists),
         exact for the linearized cones (`q1`, `worst_wrench`, `vertex`, `mu_scale`,
         `mu_s_scale`), or with `exact=True` bracketed for the exact cones to `tolerance`
-        (`q1_lower`, `q1_upper`, `upper_point`, `mu_scale_lower`, `mu_scale_upper`, ...)."""
-        return _json.loads(self._grasp.quality_json(*_quality_args(j, k, exact, tolerance, length)))
+        (`q1_lower`, `q1_upper`, `upper_point`, `mu_scale_lower`, `mu_scale_upper`, ...).
+        With `gradient=True` also Q1's derivative with respect to each contact's fields:
+        `grad_position (m, 3)`, `grad_normal (m, 3)`, `grad_mu (m,)`, `grad_mu_s (m,)` (NaN
+        where the model has no such coefficient; all None where the grasp is not force closure)
+        and `subgradient` (the optimum behind it is degenerate)."""
+        report = _json.loads(
+            self._grasp.quality_json(*_quality_args(j, k, exact, tolerance, length, gradient))
+        )
+        return _with_gradient_arrays(report, gradient)
 
     def closure(self, j=10, k=2):
         """`sfc closure`'s report as a dict: `force_closure`, `primitive_wrenches`, `j`, `k`,
@@ -199,7 +206,7 @@ def recommend(grasp, wrenches, tolerance=0.01, exact=False, j_max=128, k_max=12,
     )
 
 
-def _quality_args(j, k, exact, tolerance, length):
+def _quality_args(j, k, exact, tolerance, length, gradient):
     """`quality`'s keyword arguments, checked, in the extension's order."""
     return (
         _index("--j", j),
@@ -207,19 +214,38 @@ def _quality_args(j, k, exact, tolerance, length):
         bool(exact),
         _number("--tolerance", tolerance),
         None if length is None else _number("--length", length),
+        bool(gradient),
     )
 
 
-def quality_many(grasps, j=10, k=2, exact=False, tolerance=1e-3, length=None, threads=None):
+def _with_gradient_arrays(report, gradient):
+    """A quality report's `grad` as arrays (`grad_position`, `grad_normal`, `grad_mu`,
+    `grad_mu_s`) and `subgradient`, where `gradient` was asked for."""
+    if not gradient:
+        return report
+    grad = report.pop("grad", None)
+    report["subgradient"] = report.pop("gradient", None) == "subgradient"
+    for key in ("position", "normal", "mu", "mu_s"):
+        report[f"grad_{key}"] = (
+            None
+            if grad is None
+            else _np.array([_np.nan if x is None else x for x in grad[key]], dtype=float)
+            if key in ("mu", "mu_s")
+            else _np.array(grad[key], dtype=float).reshape(-1, 3)
+        )
+    return report
+
+
+def quality_many(grasps, j=10, k=2, exact=False, tolerance=1e-3, length=None, gradient=False, threads=None):
     """`Grasp.quality` for many grasps at once, in parallel on `threads` threads (default: all
     cores), the GIL released. Returns one dict per grasp, in order."""
     grasps = [_grasp_of(f"grasps[{i}]", g) for i, g in enumerate(grasps)]
     texts = _sfc.quality_many(
         [g._grasp for g in grasps],
-        *_quality_args(j, k, exact, tolerance, length),
+        *_quality_args(j, k, exact, tolerance, length, gradient),
         None if threads is None else _index("--threads", threads),
     )
-    return [_json.loads(t) for t in texts]
+    return [_with_gradient_arrays(_json.loads(t), gradient) for t in texts]
 
 
 def solve_many(grasps, wrenches_list, method="polar", j=10, k=2, backend=None, warm=True, bracket=False, gradient=False, threads=None):
