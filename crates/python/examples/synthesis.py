@@ -71,8 +71,8 @@ def objective(x, gradient):
 
 
 def run(jac, iterations):
-    trace = []
     fun = (lambda x: objective(x, True)) if jac is True else (lambda x: objective(x, False))
+    iterates = []
     t0 = time.perf_counter()
     result = minimize(
         fun,
@@ -80,10 +80,13 @@ def run(jac, iterations):
         jac=jac,
         method="L-BFGS-B",
         bounds=[(0.05, np.pi - 0.05), (-2 * np.pi, 4 * np.pi)] * (len(START) // 2),
-        callback=lambda xk: trace.append(objective(xk, False)),
+        callback=lambda xk: iterates.append(np.copy(xk)),
         options={"maxiter": iterations},
     )
-    return result, trace, time.perf_counter() - t0
+    elapsed = time.perf_counter() - t0
+    # The trace is evaluated after the clock stops: printing it is no part of the optimization.
+    trace = [objective(x, False) for x in iterates]
+    return result, trace, elapsed
 
 
 def main():
