@@ -386,12 +386,22 @@ impl Contact {
     /// `t = n x o`: `dt = dn x o + n x do` moves `a_t` onto the other two; `do` is
     /// `(I - o o^T) / |d - n (n . d)|` times `-(n . d) dn - n (d . dn)`; and `dn = (I - n n^T) dv
     /// / |v|`, so the result lies in the plane orthogonal to `n`.
+    ///
+    /// Written so that its dot products are independent of one another: with `b_o = a_o + a_t x
+    /// n`, `o . b_o = o . a_o + t . a_t` and `n . b_o = n . a_o` (`o`, `t` orthogonal to `n`), and
+    /// the final projection's `n . d_n` follows from those.
+    #[inline]
     pub fn normal_chain(&self, a_n: &Vec3, a_o: &Vec3, a_t: &Vec3) -> Vec3 {
-        let (n, o, dir) = (&self.normal, &self.o, &self.tangent_dir);
+        let (n, o, t, dir) = (&self.normal, &self.o, &self.t, &self.tangent_dir);
+        let k = n.dot(dir);
+        let t_at = t.dot(a_t);
         let b_o = a_o + a_t.cross(n);
-        let c = (b_o - o * o.dot(&b_o)) * self.inv_orth_length;
-        let d_n = a_n + o.cross(a_t) - c * n.dot(dir) - dir * c.dot(n);
-        (d_n - n * n.dot(&d_n)) * self.inv_normal_length
+        // do's factor c = (I - o o^T) b_o / |d - n (n . d)|, and c . n.
+        let c = (b_o - o * (o.dot(a_o) + t_at)) * self.inv_orth_length;
+        let c_n = n.dot(a_o) * self.inv_orth_length;
+        let d_n = a_n + o.cross(a_t) - c * k - dir * c_n;
+        let n_dn = n.dot(a_n) + t_at - 2.0 * k * c_n;
+        (d_n - n * n_dn) * self.inv_normal_length
     }
 
     /// The contact point `r_i` in the object frame (mm).
