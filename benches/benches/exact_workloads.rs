@@ -33,18 +33,9 @@ fn flask_contacts() -> (Vec<Contact>, Vec<Wrench>) {
 /// Random wrenches on the scale of the flask trajectory's own (its largest force and moment).
 fn flask_random() -> Workload {
     let (contacts, trajectory) = flask_contacts();
-    let f = trajectory
-        .iter()
-        .map(|w| w.fixed_rows::<3>(0).norm())
-        .fold(0.0, f64::max);
-    let m = trajectory
-        .iter()
-        .map(|w| w.fixed_rows::<3>(3).norm())
-        .fold(0.0, f64::max);
-    let wrenches = generate::wrenches(&mut generate::rng(11), 301, f, m);
     Workload {
         name: "flask-random",
-        grasps: vec![(contacts, wrenches)],
+        grasps: vec![(contacts, sfc_benches::flask_random_wrenches(&trajectory))],
     }
 }
 

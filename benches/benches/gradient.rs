@@ -1,95 +1,43 @@
 //! What `--gradient` costs over the plain solve, on the flask trajectory (soft-linear, polar at
 //! `J = 10, K = 1`, and the exact solver), and on random wrenches of the flask grasp: each
-//! wrench solved, then with the gradient of `s` ([`sfc_core::gradient::gradient`]) and the check
-//! of degeneracy that `sfc solve --gradient` adds.
+//! wrench solved ([`sfc_benches::solve_all`]), then with the gradient of `s` and the verdict on
+//! degeneracy that `sfc solve --gradient` adds ([`sfc_benches::solve_all_with_gradient`]).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use sfc_core::gradient::{TIGHT, degenerate_exact, gradient};
-use sfc_core::{Distributor, Grasp, Linearization, Model, Wrench};
-use sfc_scenarios::{flask, generate};
-
-fn workloads() -> Vec<(&'static str, Vec<sfc_core::Contact>, Vec<Wrench>)> {
-    let model = Model::soft_linear(0.2, 0.4).expect("valid");
-    let s = flask::scenario(301, model).expect("the flask");
-    let f = s
-        .wrenches
-        .iter()
-        .map(|w| w.fixed_rows::<3>(0).norm())
-        .fold(0.0, f64::max);
-    let m = s
-        .wrenches
-        .iter()
-        .map(|w| w.fixed_rows::<3>(3).norm())
-        .fold(0.0, f64::max);
-    let random = generate::wrenches(&mut generate::rng(11), 301, f, m);
-    vec![
-        ("flask-trajectory", s.contacts.clone(), s.wrenches.clone()),
-        ("flask-random", s.contacts, random),
-    ]
-}
+use sfc_benches::{flask_random_wrenches, solve_all, solve_all_with_gradient};
+use sfc_core::{Distributor, Grasp, Linearization, Model};
+use sfc_scenarios::flask;
 
 fn bench(c: &mut Criterion) {
+    let model = Model::soft_linear(0.2, 0.4).expect("valid");
+    let s = flask::scenario(301, model).expect("the flask");
+    let random = flask_random_wrenches(&s.wrenches);
+    let grasp = Grasp::new(
+        s.contacts.clone(),
+        Linearization::new(10, 1).expect("valid"),
+    )
+    .expect("the flask");
     let mut group = c.benchmark_group("gradient");
-    for (name, contacts, wrenches) in workloads() {
+    for (name, wrenches) in [("flask-trajectory", &s.wrenches), ("flask-random", &random)] {
         group.throughput(Throughput::Elements(wrenches.len() as u64));
-        let grasp = Grasp::new(contacts.clone(), Linearization::new(10, 1).expect("valid"))
-            .expect("the flask");
-        let mut polar = sfc_polar::Polar::new(grasp);
-        let mut exact = sfc_socp::Native::new(contacts.clone());
-        // Every answer checked once: the gradient exists on every point.
-        for w in &wrenches {
-            for d in [polar.distribute(w), exact.distribute(w)] {
-                let d = d.expect("the flask is force closure");
-                assert!(d.dual.is_some(), "{name}: no dual point");
-            }
+        let mut polar = sfc_polar::Polar::new(grasp.clone());
+        let mut exact = sfc_socp::Native::new(s.contacts.clone());
+        for (method, m) in [
+            ("polar", &mut polar as &mut dyn Distributor),
+            ("exact", &mut exact as &mut dyn Distributor),
+        ] {
+            // Every answer checked once: each wrench is optimal with a dual point.
+            assert!(
+                solve_all_with_gradient(m, &s.contacts, wrenches).is_finite(),
+                "{method} {name}: a wrench without an optimum or a dual point"
+            );
+            group.bench_function(format!("{method}/{name}/solve"), |b| {
+                b.iter(|| solve_all(m, wrenches))
+            });
+            group.bench_function(format!("{method}/{name}/solve+gradient"), |b| {
+                b.iter(|| solve_all_with_gradient(m, &s.contacts, wrenches))
+            });
         }
-        group.bench_function(format!("polar/{name}/solve"), |b| {
-            b.iter(|| {
-                wrenches
-                    .iter()
-                    .map(|w| polar.distribute(w).map_or(0.0, |d| d.s))
-                    .sum::<f64>()
-            })
-        });
-        group.bench_function(format!("polar/{name}/solve+gradient"), |b| {
-            b.iter(|| {
-                let mut total = 0.0;
-                for w in &wrenches {
-                    if let Ok(d) = polar.distribute(w)
-                        && let Some(u) = d.dual
-                    {
-                        // The polar method's own verdict, as `sfc solve --gradient` reads it.
-                        let g = gradient(&contacts, &d.forces, &u);
-                        let flag = d.degenerate.unwrap_or(true);
-                        total += g.wrench[0] + f64::from(u8::from(flag));
-                    }
-                }
-                total
-            })
-        });
-        group.bench_function(format!("exact/{name}/solve"), |b| {
-            b.iter(|| {
-                wrenches
-                    .iter()
-                    .map(|w| exact.distribute(w).map_or(0.0, |d| d.s))
-                    .sum::<f64>()
-            })
-        });
-        group.bench_function(format!("exact/{name}/solve+gradient"), |b| {
-            b.iter(|| {
-                let mut total = 0.0;
-                for w in &wrenches {
-                    if let Ok(d) = exact.distribute(w)
-                        && let Some(u) = d.dual
-                    {
-                        let g = gradient(&contacts, &d.forces, &u);
-                        let flag = degenerate_exact(&contacts, &d.forces, &u, TIGHT);
-                        total += g.wrench[0] + f64::from(u8::from(flag));
-                    }
-                }
-                total
-            })
-        });
     }
     group.finish();
 }

@@ -6,9 +6,9 @@
 //!
 //! `cargo run --release -p sfc-benches --example gradient_interleaved`
 
-use sfc_core::gradient::{TIGHT, degenerate_exact, gradient};
+use sfc_benches::{flask_random_wrenches, solve_all, solve_all_with_gradient};
 use sfc_core::{Contact, Distributor, Grasp, Linearization, Model, Wrench};
-use sfc_scenarios::{flask, generate};
+use sfc_scenarios::flask;
 
 const PASSES: usize = 300;
 
@@ -18,32 +18,24 @@ fn least_and_median(mut times: Vec<f64>) -> (f64, f64) {
     (times[0], times[times.len() / 2])
 }
 
+/// Alternating passes of the plain solve and the solve with its gradient: the least and the
+/// median pass of each, per wrench (us).
 fn measure(method: &mut dyn Distributor, contacts: &[Contact], wrenches: &[Wrench]) -> [f64; 4] {
     let (mut plain, mut with) = (Vec::new(), Vec::new());
     let mut total = 0.0;
     let per = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e6 / wrenches.len() as f64;
     for _ in 0..PASSES {
         let t = std::time::Instant::now();
-        for w in wrenches {
-            total += method.distribute(w).map_or(0.0, |d| d.s);
-        }
+        total += solve_all(method, wrenches);
         plain.push(per(t));
         let t = std::time::Instant::now();
-        for w in wrenches {
-            if let Ok(d) = method.distribute(w)
-                && let Some(u) = d.dual
-            {
-                // The verdict `sfc solve --gradient` reads: the method's own, else the answer's.
-                let g = gradient(contacts, &d.forces, &u);
-                let flag = d
-                    .degenerate
-                    .unwrap_or_else(|| degenerate_exact(contacts, &d.forces, &u, TIGHT));
-                total += g.wrench[0] + f64::from(u8::from(flag));
-            }
-        }
+        total += solve_all_with_gradient(method, contacts, wrenches);
         with.push(per(t));
     }
-    std::hint::black_box(total);
+    assert!(
+        total.is_finite(),
+        "a wrench without an optimum or a dual point"
+    );
     let (a, b) = (least_and_median(plain), least_and_median(with));
     [a.0, a.1, b.0, b.1]
 }
@@ -51,13 +43,7 @@ fn measure(method: &mut dyn Distributor, contacts: &[Contact], wrenches: &[Wrenc
 fn main() {
     let model = Model::soft_linear(0.2, 0.4).expect("valid");
     let s = flask::scenario(301, model).expect("the flask");
-    let largest = |rows: usize| {
-        s.wrenches
-            .iter()
-            .map(|w| w.fixed_rows::<3>(rows).norm())
-            .fold(0.0, f64::max)
-    };
-    let random = generate::wrenches(&mut generate::rng(11), 301, largest(0), largest(3));
+    let random = flask_random_wrenches(&s.wrenches);
     for (workload, wrenches) in [("flask-trajectory", &s.wrenches), ("flask-random", &random)] {
         let grasp = Grasp::new(
             s.contacts.clone(),

@@ -3,8 +3,9 @@
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, BenchmarkId, Throughput};
-use sfc_core::{Distributor, Grasp, Linearization, Model, Tolerance, Wrench, verify};
-use sfc_scenarios::flask;
+use sfc_core::gradient::{TIGHT, degenerate_exact, gradient};
+use sfc_core::{Contact, Distributor, Grasp, Linearization, Model, Tolerance, Wrench, verify};
+use sfc_scenarios::{flask, generate};
 
 /// The flask grasp with `(J, K)` and its 301-point trajectory.
 pub fn flask_case(model: Model, j: usize, k: usize) -> (Grasp, Vec<Wrench>) {
@@ -45,6 +46,45 @@ pub fn check_all(
             panic!("{}: wrench {i}: {e}", method.name());
         }
         total += d.s;
+    }
+    total
+}
+
+/// 301 random wrenches (seed 11) on the scale of the flask trajectory `trajectory`'s own: its
+/// largest force and its largest moment.
+pub fn flask_random_wrenches(trajectory: &[Wrench]) -> Vec<Wrench> {
+    let largest = |row: usize| {
+        trajectory
+            .iter()
+            .map(|w| w.fixed_rows::<3>(row).norm())
+            .fold(0.0, f64::max)
+    };
+    generate::wrenches(&mut generate::rng(11), 301, largest(0), largest(3))
+}
+
+/// [`solve_all`] with what `sfc solve --gradient` adds to each optimum: the gradient of `s`, and
+/// the verdict on degeneracy (the method's own where it gives one, else
+/// [`degenerate_exact`]'s). Returns a sum of them all, so that none is optimized away.
+pub fn solve_all_with_gradient(
+    method: &mut dyn Distributor,
+    contacts: &[Contact],
+    wrenches: &[Wrench],
+) -> f64 {
+    let mut total = 0.0;
+    for w in wrenches {
+        match method.distribute(std::hint::black_box(w)) {
+            Ok(d) => {
+                let Some(u) = d.dual else {
+                    return f64::NAN;
+                };
+                let g = gradient(contacts, &d.forces, &u);
+                let flag = d
+                    .degenerate
+                    .unwrap_or_else(|| degenerate_exact(contacts, &d.forces, &u, TIGHT));
+                total += d.s + g.wrench[0] + f64::from(u8::from(flag));
+            }
+            Err(_) => return f64::NAN,
+        }
     }
     total
 }
