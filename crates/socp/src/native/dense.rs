@@ -3,9 +3,11 @@
 
 use super::newton::MAX_UNKNOWNS;
 
-/// The least-norm solution of `m x = b` (leading `n x n` block) in the least-squares sense, by
-/// the singular value decomposition: directions whose singular value is below `threshold` are
-/// left out. `None` if it is not finite.
+/// The least-norm solution of the symmetric `m x = b` (leading `n x n` block) in the
+/// least-squares sense, by its eigendecomposition `m = V diag(l) V^T`: `x = sum_i v_i (v_i^T b) /
+/// l_i` over the eigenvalues with `|l_i|` above `threshold` (the pseudo-inverse, as the singular
+/// value decomposition gives it: a symmetric matrix's singular values are its eigenvalues'
+/// sizes). `None` if it is not finite.
 pub(super) fn least_norm(
     m: &[[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
     b: &[f64; MAX_UNKNOWNS],
@@ -13,11 +15,17 @@ pub(super) fn least_norm(
     threshold: f64,
 ) -> Option<[f64; MAX_UNKNOWNS]> {
     let a = nalgebra::DMatrix::from_fn(n, n, |i, j| m[i][j]);
-    let rhs = nalgebra::DVector::from_fn(n, |i, _| b[i]);
-    let x = a.svd(true, true).solve(&rhs, threshold).ok()?;
+    let eigen = nalgebra::SymmetricEigen::try_new(a, f64::EPSILON, 0)?;
     let mut out = [0.0; MAX_UNKNOWNS];
-    for (o, v) in out.iter_mut().zip(x.iter()) {
-        *o = *v;
+    for (k, &l) in eigen.eigenvalues.iter().enumerate() {
+        if !(l.abs() > threshold) {
+            continue;
+        }
+        let v = eigen.eigenvectors.column(k);
+        let c = (0..n).map(|i| v[i] * b[i]).sum::<f64>() / l;
+        for (o, vi) in out.iter_mut().zip(v.iter()) {
+            *o += c * vi;
+        }
     }
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
@@ -109,14 +117,66 @@ mod tests {
         // it, the least-norm one is (1, 1, 1).
         let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
         m[0][..3].copy_from_slice(&[1.0, 1.0, 0.0]);
-        m[1][..3].copy_from_slice(&[2.0, 2.0, 0.0]);
+        m[1][..3].copy_from_slice(&[1.0, 1.0, 0.0]);
         m[2][..3].copy_from_slice(&[0.0, 0.0, 1.0]);
         let mut b = [0.0; MAX_UNKNOWNS];
-        b[..3].copy_from_slice(&[2.0, 4.0, 1.0]);
+        b[..3].copy_from_slice(&[2.0, 2.0, 1.0]);
         assert!(!solve_in_place(&mut m.clone(), &mut b.clone(), 3, 2e-12));
         let x = least_norm(&m, &b, 3, 2e-12).expect("finite");
         for (i, want) in [1.0, 1.0, 1.0].iter().enumerate() {
             assert!((x[i] - want).abs() < 1e-14, "{x:?}");
+        }
+    }
+
+    /// The eigendecomposition's least-norm step is the singular value decomposition's on the
+    /// Newton systems' shape `[H, G; G^T, 0]` with a repeated column of `G` (more tight blocks
+    /// than the wrench needs) and a singular `H`, for any consistent right-hand side.
+    #[test]
+    fn least_norm_agrees_with_the_singular_value_decomposition() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let n = 10;
+            let mut m = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+            // H = r r^T + s s^T (rank 2), G = [g1 g2 g3 g1].
+            let (r, s): ([f64; 6], [f64; 6]) = (
+                std::array::from_fn(|_| next()),
+                std::array::from_fn(|_| next()),
+            );
+            let g: [[f64; 6]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            for i in 0..6 {
+                for j in 0..6 {
+                    m[i][j] = r[i] * r[j] + s[i] * s[j];
+                }
+                for k in 0..4 {
+                    m[i][6 + k] = g[k % 3][i];
+                    m[6 + k][i] = g[k % 3][i];
+                }
+            }
+            // A consistent right-hand side: m times a random vector.
+            let x0: [f64; 10] = std::array::from_fn(|_| next());
+            let mut b = [0.0; MAX_UNKNOWNS];
+            for i in 0..n {
+                b[i] = (0..n).map(|j| m[i][j] * x0[j]).sum();
+            }
+            let x = least_norm(&m, &b, n, 1e-12).expect("finite");
+            let a = nalgebra::DMatrix::from_fn(n, n, |i, j| m[i][j]);
+            let rhs = nalgebra::DVector::from_fn(n, |i, _| b[i]);
+            let want = a.svd(true, true).solve(&rhs, 1e-12).expect("solves");
+            let size = want.amax().max(1.0);
+            for i in 0..n {
+                assert!(
+                    (x[i] - want[i]).abs() <= 1e-10 * size,
+                    "{i}: {} {}",
+                    x[i],
+                    want[i]
+                );
+            }
         }
     }
 

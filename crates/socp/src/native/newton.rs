@@ -64,6 +64,9 @@ impl ActiveSet {
         let mut delta = [0.0; MAX_UNKNOWNS];
         let mut taken = 0.0;
         let mut halvings = 0;
+        // Once singular, the system's steps are least-norm ones (its degeneracy is the
+        // optimum's: elimination would only find the small pivot again).
+        let mut singular = false;
         let mut sys = System::default();
         let s = &self.settings;
         for step in 0..s.max_newton {
@@ -94,10 +97,13 @@ impl ActiveSet {
             }
             halvings = 0;
             last = size;
-            if !solve_in_place(&mut sys.m, &mut sys.rhs, n, s.pivot_tol * sys.big) {
+            if singular {
+                delta = least_norm(&sys.m, &sys.rhs, n, s.pivot_tol * sys.big)?;
+            } else if !solve_in_place(&mut sys.m, &mut sys.rhs, n, s.pivot_tol * sys.big) {
                 // Singular: the optimum is degenerate (its `y`, or its forces, are not unique:
                 // rings, and more tight blocks than the wrench needs). The step is then the
                 // least-norm solution of the same system.
+                singular = true;
                 self.assemble(g, c, &offsets, n, &mut sys)?;
                 delta = least_norm(&sys.m, &sys.rhs, n, s.pivot_tol * sys.big)?;
             } else {
