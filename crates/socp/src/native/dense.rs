@@ -88,7 +88,9 @@ fn eliminate(
         for (row, br) in rest[..n - k - 1].iter_mut().zip(&mut b[k + 1..n]) {
             let f = row[k] * inv;
             if f != 0.0 {
-                for (x, p) in row[k + 1..n].iter_mut().zip(&pivot_row[k + 1..]) {
+                // The whole row, a loop of fixed length: the columns left of the pivot are
+                // never read again, and a fixed length is what the compiler vectorizes.
+                for (x, p) in row[..n].iter_mut().zip(pivot_row) {
                     *x -= f * p;
                 }
                 *br -= f * bk;

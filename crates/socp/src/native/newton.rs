@@ -142,12 +142,22 @@ impl ActiveSet {
 }
 
 /// A curved or flat block's row of the system: its constraint's gradient, its residual
-/// `phi_b(y) - 1`, and a curved block's curvature `lambda / rho (A_t^T A_t - p p^T)` as
-/// `(lambda / rho, p)`.
+/// `phi_b(y) - 1`, and a curved block's curvature `lambda / rho A_t^T (I - t t^T) A_t`.
 struct TightRow {
     col: V6,
     r: f64,
-    bend: Option<(f64, V6)>,
+    bend: Bend,
+}
+
+/// A curved block's curvature `w A_t^T (I - t t^T) A_t`, `w = lambda / rho`.
+enum Bend {
+    /// A flat block's: none.
+    None,
+    /// A two-row tail's: `I - t t^T` is `s s^T` with `s` the unit normal to `t` in the tail's
+    /// plane, so the curvature is `w q q^T`, `q = A_t^T s`.
+    Rank1(f64, V6),
+    /// A longer tail's: `w (A_t^T A_t - p p^T)`, `p = A_t^T t`.
+    Gram(f64, V6),
 }
 
 /// The [`TightRow`] of block `f` in a curved or flat `state` at `ay = A_b y`, `lambda` its
@@ -159,7 +169,11 @@ fn tight_row(f: &Face, state: State, ay: &[f64; 4], lambda: f64) -> Option<Tight
             let col: V6 =
                 std::array::from_fn(|i| f.a[0][i] + if f.n == 2 { d * f.a[1][i] } else { 0.0 });
             let r = ay[0] + if f.n == 2 { d * ay[1] } else { 0.0 } - 1.0;
-            Some(TightRow { col, r, bend: None })
+            Some(TightRow {
+                col,
+                r,
+                bend: Bend::None,
+            })
         }
         State::Curved => {
             let rho = tail(ay, f.n);
@@ -170,10 +184,19 @@ fn tight_row(f: &Face, state: State, ay: &[f64; 4], lambda: f64) -> Option<Tight
                 std::array::from_fn(|k| if k >= 1 && k < f.n { ay[k] / rho } else { 0.0 });
             let p: V6 = std::array::from_fn(|i| (1..f.n).map(|k| t[k] * f.a[k][i]).sum::<f64>());
             let col: V6 = std::array::from_fn(|i| f.a[0][i] + p[i]);
+            let w = lambda / rho;
+            let bend = if f.n == 3 {
+                Bend::Rank1(
+                    w,
+                    std::array::from_fn(|i| t[1] * f.a[2][i] - t[2] * f.a[1][i]),
+                )
+            } else {
+                Bend::Gram(w, p)
+            };
             Some(TightRow {
                 col,
                 r: ay[0] + rho - 1.0,
-                bend: Some((lambda / rho, p)),
+                bend,
             })
         }
         State::Apex | State::Inactive => None,
@@ -238,10 +261,22 @@ impl System {
         self.terms += lambda.abs() * dot6(&col, &col).sqrt();
         self.rhs[o] = -row.r;
         self.con = self.con.max(row.r.abs());
-        if let Some((w, p)) = row.bend {
-            for i in 0..6 {
-                for j in 0..6 {
-                    self.m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
+        // The upper triangle of the curvature (`finish` mirrors it).
+        match row.bend {
+            Bend::None => {}
+            Bend::Rank1(w, q) => {
+                for i in 0..6 {
+                    let wq = w * q[i];
+                    for j in i..6 {
+                        self.m[i][j] += wq * q[j];
+                    }
+                }
+            }
+            Bend::Gram(w, p) => {
+                for i in 0..6 {
+                    for j in i..6 {
+                        self.m[i][j] += w * (f.tail_gram[i][j] - p[i] * p[j]);
+                    }
                 }
             }
         }
@@ -253,6 +288,9 @@ impl System {
         self.res = self.rx.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         for i in 0..6 {
             self.rhs[i] = -self.rx[i];
+            for j in 0..i {
+                self.m[i][j] = self.m[j][i];
+            }
             for j in 6..n {
                 self.m[j][i] = self.m[i][j];
             }
