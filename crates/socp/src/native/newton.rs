@@ -12,6 +12,12 @@ use super::dense::{least_norm, solve_in_place};
 /// sets are left to the interior-point method.
 pub(super) const MAX_UNKNOWNS: usize = 18;
 
+/// A residual must pass this, and `diverged` (`Settings`) times the first residual taken as at
+/// least `DIVERGED_FIRST`, for the guess to be given up as diverging.
+const DIVERGED_AT: f64 = 0.5;
+/// See [`DIVERGED_AT`].
+const DIVERGED_FIRST: f64 = 1e-3;
+
 impl ActiveSet {
     /// Moves the guess by `t` times the step `delta` (`y` first, then the multipliers at their
     /// `offsets`).
@@ -64,6 +70,7 @@ impl ActiveSet {
         let mut delta = [0.0; MAX_UNKNOWNS];
         let mut taken = 0.0;
         let mut halvings = 0;
+        let mut start: Option<f64> = None;
         // Once singular, the system's steps are least-norm ones (its degeneracy is the
         // optimum's: elimination would only find the small pivot again).
         let mut singular = false;
@@ -78,6 +85,12 @@ impl ActiveSet {
             }
             if sys.res <= s.newton_tol * (1.0 + sys.terms) && sys.con <= s.newton_tol {
                 return Some(step);
+            }
+            // Far beyond the first residual: Newton is not converging to this system's
+            // solution from here (the states are wrong), and halving would not bring it back.
+            let first = *start.get_or_insert(size);
+            if size > s.diverged * first.max(DIVERGED_FIRST) && size > DIVERGED_AT {
+                return None;
             }
             // Round-off: the residual has stopped shrinking near the solution.
             if step >= 2 && size > 0.25 * last && size <= s.stall {

@@ -59,6 +59,10 @@ pub struct Settings {
     pub apex_inside: f64,
     /// How often a step that enlarges the residual is halved before the guess is given up.
     pub max_halvings: u32,
+    /// A residual this many times the first one (the first taken as at least 1e-3, and the
+    /// residual above 0.5) means the guess is not this system's: Newton gives it up at once,
+    /// before any halving.
+    pub diverged: f64,
     /// Below this residual a step that does not shrink it by 4 is round-off.
     pub stall: f64,
     /// A load this far above 1 makes an inactive block tight at the next round.
@@ -126,6 +130,7 @@ impl Default for Settings {
             apex_slack: 1e-6,
             apex_inside: 1e-3,
             max_halvings: 4,
+            diverged: 10.0,
             stall: 1e-6,
             load_tol: 1e-12,
             ray_reach: 4.0,
@@ -231,6 +236,7 @@ impl Settings {
         }
         for (field, v) in [
             ("ray_reach", self.ray_reach),
+            ("diverged", self.diverged),
             ("box_margin", self.box_margin),
             ("box_reach", self.box_reach),
         ] {
@@ -277,13 +283,14 @@ mod tests {
     #[test]
     fn a_bad_value_is_named() {
         type Spoil = fn(&mut Settings);
-        let cases: [(&str, Spoil); 6] = [
+        let cases: [(&str, Spoil); 7] = [
             ("gap_tol", |s| s.gap_tol = 0.0),
             ("feas_tol", |s| s.feas_tol = f64::NAN),
             ("crossover", |s| s.crossover = [1e-3, 1e-2, 1e-6]),
             ("box_growth", |s| s.box_growth = 1.0),
             ("max_iter", |s| s.max_iter = 0),
             ("step_fraction", |s| s.step_fraction = 1.5),
+            ("diverged", |s| s.diverged = 0.5),
         ];
         for (field, spoil) in cases {
             let mut s = Settings::default();
