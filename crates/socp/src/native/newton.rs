@@ -237,8 +237,9 @@ impl System {
     /// Empties the leading `n x n` block and the sums, for the objective `c`.
     #[inline(always)]
     fn reset(&mut self, c: &V6, n: usize) {
+        // Whole rows, a store of fixed length (a slice of length n is a call to memset each).
         for row in self.m.iter_mut().take(n) {
-            row[..n].fill(0.0);
+            *row = [0.0; MAX_UNKNOWNS];
         }
         self.rhs[..n].fill(0.0);
         self.rx = c.map(|v| -v);
