@@ -14,7 +14,9 @@
 //! asked.
 //!
 //! Only the facets near the origin are ever refined: far from the nearest facet, `T` keeps its
-//! first coarse facets.
+//! first coarse facets. On a curved set a new least support value is lowered further by
+//! [`descend`], a walk along the polar set's boundary, so that the upper bound meets the lower
+//! one sooner.
 
 use crate::hull::{Arena, Hull, HullError, V6, dot, norm};
 use std::cell::RefCell;
@@ -49,9 +51,10 @@ pub enum Depth {
     Interior {
         /// The nearest facet's distance.
         lower: f64,
-        /// The least support value seen in a facet's normal.
+        /// The least support value seen (in a facet's normal, or, on a curved set, in a direction
+        /// reached from one along the polar set's boundary).
         upper: f64,
-        /// The unit normal whose support value is `upper`.
+        /// The unit direction whose support value is `upper`.
         normal: V6,
         /// Points of `T` (hull vertices) and facets made.
         points: usize,
@@ -345,6 +348,71 @@ fn tied(
     false
 }
 
+/// Steps of [`descend`] from each new least support value.
+const DESCENT_STEPS: usize = 30;
+
+/// The first step of [`descend`], relative to the polar point's size.
+const DESCENT_STEP: f64 = 1e-3;
+
+/// A smaller support value than `h(n)`, from the point `y = n / h(n)` of `Q`'s polar set `{y :
+/// h(y) <= 1}` moved along that set's boundary away from the origin: along `y`'s component
+/// orthogonal to the support point `w` (the support function's gradient there) and to the
+/// support point of the last step refused (at a kink of the boundary both are tight), then
+/// scaled back by its own support value onto the boundary. A step that does not lengthen `y` is
+/// refused and shrunk; one that does is kept and lengthened. Every `y` kept is a point of the
+/// polar set, so `1 / |y|`, the support value in `y`'s direction, stays an upper bound on the
+/// distance. Returns the least support value found and its unit direction.
+fn descend(asker: &mut Asker<'_>, (h, n): (f64, V6), w: V6) -> (f64, V6) {
+    if !(h > 0.0 && h.is_finite()) {
+        return (h, n);
+    }
+    let mut y: V6 = n.map(|v| v / h);
+    let (mut g, mut step) = (w, DESCENT_STEP);
+    // The support point of the last rejected step: another piece of the boundary, whose
+    // gradient the next step keeps orthogonal too (at a kink both are tight).
+    let mut other: Option<V6> = None;
+    for _ in 0..DESCENT_STEPS {
+        let t = orthogonal(&y, &g, other.as_ref());
+        let z: V6 = std::array::from_fn(|i| y[i] + step * t[i]);
+        let (hz, gz) = asker.ask(&z);
+        if hz > 0.0 && hz.is_finite() && norm(&z) > hz * norm(&y) {
+            y = z.map(|v| v / hz);
+            g = gz;
+            step *= 1.5;
+        } else {
+            other = Some(gz);
+            step *= 0.3;
+        }
+    }
+    let len = norm(&y);
+    (1.0 / len, y.map(|v| v / len))
+}
+
+/// `y`'s component orthogonal to `g` and, if given, to `o` too (Gram-Schmidt; a vector already
+/// in the span of those before it is left out).
+fn orthogonal(y: &V6, g: &V6, o: Option<&V6>) -> V6 {
+    let mut basis = [[0.0; 6]; 2];
+    let mut count = 0;
+    for v in std::iter::once(g).chain(o) {
+        let mut r = *v;
+        for b in &basis[..count] {
+            let c = dot(b, &r);
+            r = std::array::from_fn(|i| r[i] - c * b[i]);
+        }
+        let len = norm(&r);
+        if len > 1e-12 * norm(v) {
+            basis[count] = r.map(|x| x / len);
+            count += 1;
+        }
+    }
+    let mut t = *y;
+    for b in &basis[..count] {
+        let c = dot(b, &t);
+        t = std::array::from_fn(|i| t[i] - c * b[i]);
+    }
+    t
+}
+
 /// The expansion: the nearest facet, refined until its plane supports `Q`.
 fn expand(
     hull: &mut Hull,
@@ -366,6 +434,12 @@ fn expand(
         let (h, w) = asker.ask(&n);
         if h < upper.0 {
             upper = (h, n);
+            // On a curved set the facets' normals only approach the nearest direction; the
+            // support function falls further along `Q`'s polar set (a polytope's facets end on
+            // its nearest one exactly, and need no such step).
+            if tolerance > TIE {
+                upper = descend(asker, upper, w);
+            }
         }
         if upper.0 <= d * (1.0 + tolerance) || !hull.sees(f, &w) {
             // The nearest facet's plane supports Q (to the tolerance, or to round-off: the
@@ -413,4 +487,62 @@ fn expand(
         }
     }
     Err(EpaError::Hull(HullError::Topology))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ellipsoid `sum_i (w_i / a_i)^2 <= 1`: support `h(z) = |a z|` at `w = a^2 z / h`, its
+    /// distance from the origin to the boundary the least semi-axis.
+    struct Ellipsoid([f64; 6]);
+
+    impl Support for Ellipsoid {
+        fn support(&mut self, z: &V6) -> (f64, V6) {
+            let a = self.0;
+            let h = (0..6).map(|i| (a[i] * z[i]).powi(2)).sum::<f64>().sqrt();
+            (h, std::array::from_fn(|i| a[i] * a[i] * z[i] / h))
+        }
+    }
+
+    const AXES: [f64; 6] = [3.0, 2.5, 1.2, 4.0, 1.7, 2.0];
+
+    #[test]
+    fn the_bracket_holds_the_least_semi_axis() {
+        for tolerance in [1e-2, 1e-3, 1e-4] {
+            let Depth::Interior { lower, upper, .. } =
+                depth(&mut Ellipsoid(AXES), tolerance, 100_000).expect("brackets")
+            else {
+                panic!("the origin is interior");
+            };
+            assert!(lower <= 1.2 * (1.0 + 1e-12) && 1.2 <= upper * (1.0 + 1e-12));
+            assert!(upper <= lower * (1.0 + tolerance), "{lower} {upper}");
+        }
+    }
+
+    /// The walk along the polar set's boundary lowers the support value towards the least
+    /// semi-axis, never past it, and the value it returns is the support value in the direction
+    /// it returns.
+    #[test]
+    fn the_descent_lowers_the_support_value_and_keeps_it_a_bound() {
+        let mut q = Ellipsoid(AXES);
+        for tilt in [0.05, 0.2, 0.6] {
+            // The least axis turned by `tilt` towards the second least.
+            let mut n = [0.0; 6];
+            (n[2], n[4]) = (f64::cos(tilt), f64::sin(tilt));
+            let (h0, w) = q.support(&n);
+            let mut asker = Asker {
+                q: &mut q,
+                queries: 0,
+            };
+            let (h, d) = descend(&mut asker, (h0, n), w);
+            assert!(
+                h < h0 && h >= 1.2 * (1.0 - 1e-12),
+                "tilt {tilt}: {h0} -> {h}"
+            );
+            assert!((norm(&d) - 1.0).abs() < 1e-12);
+            let (hd, _) = q.support(&d);
+            assert!((hd - h).abs() <= 1e-12 * h, "{hd} {h}");
+        }
+    }
 }

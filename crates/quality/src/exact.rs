@@ -10,9 +10,10 @@
 //!
 //! - its expanding polytope is the hull of such points, an inscribed polytope: its nearest
 //!   facet's distance is `q1_lower`;
-//! - the least support value in a facet's unit normal `n` is `q1_upper`: `u = D n / h(n)` is a
-//!   point of the exact polar set (every contact's load `g_n + h_i(g)` at most 1) at distance
-//!   `1 / h(n)` in the dual norm, which is what bounds Q1 from above.
+//! - the least support value found, in a facet's unit normal or in a direction reached from one
+//!   along the polar set's boundary (see [`crate::epa`]), is `q1_upper`: for that direction `n`,
+//!   `u = D n / h(n)` is a point of the exact polar set (every contact's load `g_n + h_i(g)` at
+//!   most 1) at distance `1 / h(n)` in the dual norm, which is what bounds Q1 from above.
 
 use crate::epa::{Depth, Support, depth};
 use crate::hull::V6;
