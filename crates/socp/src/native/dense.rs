@@ -18,7 +18,7 @@ pub(super) fn least_norm(
     let eigen = nalgebra::SymmetricEigen::try_new(a, f64::EPSILON, 0)?;
     let mut out = [0.0; MAX_UNKNOWNS];
     for (k, &l) in eigen.eigenvalues.iter().enumerate() {
-        if !(l.abs() > threshold) {
+        if l.is_nan() || l.abs() <= threshold {
             continue;
         }
         let v = eigen.eigenvectors.column(k);
