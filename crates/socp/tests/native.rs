@@ -7,7 +7,7 @@ use sfc_core::{
 };
 use sfc_polar::Polar;
 use sfc_scenarios::suite;
-use sfc_socp::{Clarabel, GAP_TOL, Native, Path};
+use sfc_socp::{Clarabel, GAP_TOL, Native, NativeSettings, Path};
 
 /// Native and clarabel agree to this (relative), or the certificates say which is right.
 const AGREE: f64 = 1e-8;
@@ -83,6 +83,51 @@ fn native_equals_clarabel_on_the_agreement_suite_or_its_certificates_say_why() {
         "{} of {compared}",
         listed.len()
     );
+}
+
+/// Without the seed LPs' start vertices (`lp_starts: false`, each cold solve from the LP's first
+/// phase) the answers still equal clarabel's, or native's certificate says why.
+#[test]
+fn without_lp_starts_native_still_equals_clarabel() {
+    let settings = NativeSettings {
+        lp_starts: false,
+        ..NativeSettings::default()
+    };
+    let mut compared = 0;
+    for case in cases().into_iter().step_by(3) {
+        let mut native = Native::with_settings(case.contacts.clone(), settings).expect("valid");
+        let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("builds");
+        for (i, w) in case.wrenches.iter().enumerate() {
+            match (native.distribute(w), clarabel.distribute(w)) {
+                (Ok(n), Ok(c)) => {
+                    compared += 1;
+                    if let Err(e) = verify(&case.contacts, w, &n, Tolerance::default()) {
+                        panic!("{} #{i}: native fails verify: {e}", case.label);
+                    }
+                    let (lower, upper) = native.bounds().expect("an optimum has bounds");
+                    assert!(
+                        (n.s - c.s).abs() <= AGREE * c.s.max(f64::MIN_POSITIVE)
+                            || c.s < lower
+                            || c.s > upper,
+                        "{} #{i}: native {} (certified >= {lower}), clarabel {}",
+                        case.label,
+                        n.s,
+                        c.s
+                    );
+                }
+                (
+                    Err(DistributeError::Infeasible { certificate: u }),
+                    Err(DistributeError::Infeasible { .. }),
+                ) => {
+                    if let Err(e) = certifies(&case.contacts, w, &u) {
+                        panic!("{} #{i}: certificate refused: {e}", case.label);
+                    }
+                }
+                (n, c) => panic!("{} #{i}: native {n:?}, clarabel {c:?}", case.label),
+            }
+        }
+    }
+    assert!(compared > 1000, "{compared}");
 }
 
 #[test]

@@ -166,7 +166,7 @@ impl ActiveSet {
         }
         let seeds = [Level::Coarse, Level::Fine]
             .into_iter()
-            .filter_map(|level| Seed::new(&faces, level))
+            .filter_map(|level| Seed::new(&faces, level, settings.lp_starts))
             .collect::<Vec<_>>();
         if seeds.is_empty() {
             return None;

@@ -103,8 +103,9 @@ fn inradius(n: usize, level: Level) -> f64 {
 }
 
 impl Seed {
-    /// The LP of the inner approximation at `level` for the blocks `faces`.
-    pub(super) fn new(faces: &[Face], level: Level) -> Option<Self> {
+    /// The LP of the inner approximation at `level` for the blocks `faces`, with its start
+    /// vertices if `starts`.
+    pub(super) fn new(faces: &[Face], level: Level, starts: bool) -> Option<Self> {
         let mut lp_columns = Vec::new();
         let mut columns = Vec::new();
         for (b, f) in faces.iter().enumerate() {
@@ -118,7 +119,7 @@ impl Seed {
             }
         }
         let mut lp = PolarLp::new(&lp_columns, 1.0, LpSettings::default()).ok()?;
-        if lp.prepare_starts().is_err() {
+        if starts && lp.prepare_starts().is_err() {
             lp.reset();
         }
         Some(Seed { lp, columns })

@@ -67,6 +67,11 @@ pub struct Settings {
     pub stall: f64,
     /// A load this far above 1 makes an inactive block tight at the next round.
     pub load_tol: f64,
+    /// Whether the seed LPs keep start vertices, prepared when the grasp is built
+    /// ([`sfc_polar::lp::PolarLp::prepare_starts`], some forty LP solves), so that every cold
+    /// solve starts a few pivots from its optimum. Off, each cold solve runs the LP's first
+    /// phase: cheaper for a grasp asked for a few wrenches only.
+    pub lp_starts: bool,
     /// How far past the amplification limit a seed LP's ray is followed (its objective, at
     /// least 1), so that the point is still past it once scaled into the exact polar set by its
     /// loads' round-off.
@@ -133,6 +138,7 @@ impl Default for Settings {
             diverged: 10.0,
             stall: 1e-6,
             load_tol: 1e-12,
+            lp_starts: true,
             ray_reach: 4.0,
             working_min: 48,
             working_start: 24,
