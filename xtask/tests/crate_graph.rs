@@ -2,7 +2,7 @@
 //! of the workspace; the three methods are independent of each other, except that the exact
 //! solver seeds its active set with the polar method's LP (`sfc_polar::lp`); l1lp and socp reach
 //! clarabel through `sfc-clarabel`, which depends on the core alone; the quality crate
-//! uses the polar method's LP too; only the study, the report, the command line, the Python
+//! uses the polar method's LP too, and the exact solver for its polar set's farthest points; only the study, the report, the command line, the Python
 //! package and the benches gather the methods. Read from `cargo metadata`, normal dependencies
 //! only (tests may use any crate as an independent check).
 
@@ -17,7 +17,7 @@ const RULE: &[(&str, &[&str])] = &[
     ("sfc-clarabel", &["sfc-core"]),
     ("sfc-l1lp", &["sfc-core", "sfc-clarabel"]),
     ("sfc-socp", &["sfc-core", "sfc-clarabel", "sfc-polar"]),
-    ("sfc-quality", &["sfc-core", "sfc-polar"]),
+    ("sfc-quality", &["sfc-core", "sfc-polar", "sfc-socp"]),
     (
         "sfc-study",
         &[

@@ -104,6 +104,7 @@ pub fn quality_report(contacts: &[Contact], spec: &QualitySpec) -> Result<Value,
             "points": q.work.points,
             "facets": q.work.facets,
             "queries": q.work.queries,
+            "solves": q.work.solves,
             "time_ns": time_ns,
             "margin_time_ns": margin_ns,
         });

@@ -15,8 +15,8 @@
 //!
 //! Only the facets near the origin are ever refined: far from the nearest facet, `T` keeps its
 //! first coarse facets. On a curved set a new least support value is lowered further by
-//! [`descend`], a walk along the polar set's boundary, so that the upper bound meets the lower
-//! one sooner.
+//! [`ascend`], through the polar set's farthest points ([`Support::polar_support`]), so that the
+//! upper bound is all but exact early and the expansion stops once the lower one is close.
 
 use crate::hull::{Arena, Hull, HullError, V6, dot, norm};
 use std::cell::RefCell;
@@ -42,6 +42,14 @@ pub trait Support {
     /// the origin (the wrench space of total normal force at most 1 includes no force at all),
     /// so `h >= 0`.
     fn support(&mut self, z: &V6) -> (f64, V6);
+
+    /// The point `y` of `Q`'s polar set `{y : h(y) <= 1}` that maximizes `z^T y` (for a grasp's
+    /// wrench space: the optimal dual point of the least normal force that applies the wrench
+    /// `z`, LP (24) or its exact cones' form), if this set can give one. It only steers the
+    /// upper bound of a curved set (see [`ascend`]); the bound itself is a support value.
+    fn polar_support(&mut self, _z: &V6) -> Option<V6> {
+        None
+    }
 }
 
 /// How far the origin is from `Q`'s boundary.
@@ -62,6 +70,8 @@ pub enum Depth {
         facets: usize,
         /// Support queries.
         queries: usize,
+        /// Farthest points of the polar set asked for ([`Support::polar_support`]).
+        polar_solves: usize,
         /// Where `tolerance` is at most `TIE` (a polytope, solved exactly): whether another facet
         /// of `T`, with a normal of its own, lies within `TIE` of the nearest and its plane
         /// supports `Q` as closely, so that the nearest direction is not unique (a symmetric
@@ -348,69 +358,48 @@ fn tied(
     false
 }
 
-/// Steps of [`descend`] from each new least support value.
-const DESCENT_STEPS: usize = 30;
+/// Steps of [`ascend`] from each new least support value, at most.
+const ASCENT_STEPS: usize = 8;
 
-/// The first step of [`descend`], relative to the polar point's size.
-const DESCENT_STEP: f64 = 1e-3;
+/// [`ascend`] stops once a step lowers the support value by less than this times the
+/// bracket's tolerance (relative): the bound is then far closer to its limit than the bracket
+/// needs.
+const ASCENT_GAIN: f64 = 1e-3;
 
-/// A smaller support value than `h(n)`, from the point `y = n / h(n)` of `Q`'s polar set `{y :
-/// h(y) <= 1}` moved along that set's boundary away from the origin: along `y`'s component
-/// orthogonal to the support point `w` (the support function's gradient there) and to the
-/// support point of the last step refused (at a kink of the boundary both are tight), then
-/// scaled back by its own support value onto the boundary. A step that does not lengthen `y` is
-/// refused and shrunk; one that does is kept and lengthened. Every `y` kept is a point of the
-/// polar set, so `1 / |y|`, the support value in `y`'s direction, stays an upper bound on the
-/// distance. Returns the least support value found and its unit direction.
-fn descend(asker: &mut Asker<'_>, (h, n): (f64, V6), w: V6) -> (f64, V6) {
-    if !(h > 0.0 && h.is_finite()) {
-        return (h, n);
-    }
-    let mut y: V6 = n.map(|v| v / h);
-    let (mut g, mut step) = (w, DESCENT_STEP);
-    // The support point of the last rejected step: another piece of the boundary, whose
-    // gradient the next step keeps orthogonal too (at a kink both are tight).
-    let mut other: Option<V6> = None;
-    for _ in 0..DESCENT_STEPS {
-        let t = orthogonal(&y, &g, other.as_ref());
-        let z: V6 = std::array::from_fn(|i| y[i] + step * t[i]);
-        let (hz, gz) = asker.ask(&z);
-        if hz > 0.0 && hz.is_finite() && norm(&z) > hz * norm(&y) {
-            y = z.map(|v| v / hz);
-            g = gz;
-            step *= 1.5;
-        } else {
-            other = Some(gz);
-            step *= 0.3;
+/// A smaller support value than `h(n)`, by the polar set's farthest points: `y`, the point of
+/// `Q`'s polar set `P = {y : h(y) <= 1}` farthest along `n` ([`Support::polar_support`]), is at
+/// least as far from the origin as `n / h(n)` (`|y| >= n^T y >= 1 / h(n)`), so the support
+/// value in `y`'s direction, at most `1 / |y|`, is at most `h(n)`. From that direction again,
+/// `|y|` grows to a local maximum of the distance over `P`, whose reciprocal is a local minimum
+/// of the support value over unit directions. Each direction's support value is asked of `Q`
+/// itself, so the bound stands on `Q`'s support function whatever the accuracy of `y`. Returns
+/// the least support value found with its unit direction, and the polar support points asked
+/// for.
+fn ascend(asker: &mut Asker<'_>, (h, n): (f64, V6), tolerance: f64) -> ((f64, V6), usize) {
+    let mut best = (h, n);
+    let mut solves = 0;
+
+    for _ in 0..ASCENT_STEPS {
+        solves += 1;
+        let Some(y) = asker.q.polar_support(&best.1) else {
+            break;
+        };
+        let len = norm(&y);
+        if !(len > 0.0 && len.is_finite()) {
+            break;
+        }
+        let m = y.map(|v| v / len);
+        let (hm, _) = asker.ask(&m);
+        if hm.is_nan() || hm >= best.0 {
+            break;
+        }
+        let gain = 1.0 - hm / best.0;
+        best = (hm, m);
+        if gain < ASCENT_GAIN * tolerance {
+            break;
         }
     }
-    let len = norm(&y);
-    (1.0 / len, y.map(|v| v / len))
-}
-
-/// `y`'s component orthogonal to `g` and, if given, to `o` too (Gram-Schmidt; a vector already
-/// in the span of those before it is left out).
-fn orthogonal(y: &V6, g: &V6, o: Option<&V6>) -> V6 {
-    let mut basis = [[0.0; 6]; 2];
-    let mut count = 0;
-    for v in std::iter::once(g).chain(o) {
-        let mut r = *v;
-        for b in &basis[..count] {
-            let c = dot(b, &r);
-            r = std::array::from_fn(|i| r[i] - c * b[i]);
-        }
-        let len = norm(&r);
-        if len > 1e-12 * norm(v) {
-            basis[count] = r.map(|x| x / len);
-            count += 1;
-        }
-    }
-    let mut t = *y;
-    for b in &basis[..count] {
-        let c = dot(b, &t);
-        t = std::array::from_fn(|i| t[i] - c * b[i]);
-    }
-    t
+    (best, solves)
 }
 
 /// The expansion: the nearest facet, refined until its plane supports `Q`.
@@ -426,6 +415,7 @@ fn expand(
         .collect();
     let mut upper = (f64::INFINITY, [0.0; 6]);
     let mut stuck: Option<f64> = None;
+    let mut polar_solves = 0;
     while let Some(Near(d, f)) = queue.pop() {
         if !hull.facets[f as usize].alive {
             continue;
@@ -438,7 +428,9 @@ fn expand(
             // support function falls further along `Q`'s polar set (a polytope's facets end on
             // its nearest one exactly, and need no such step).
             if tolerance > TIE {
-                upper = descend(asker, upper, w);
+                let solves;
+                (upper, solves) = ascend(asker, upper, tolerance);
+                polar_solves += solves;
             }
         }
         if upper.0 <= d * (1.0 + tolerance) || !hull.sees(f, &w) {
@@ -454,6 +446,7 @@ fn expand(
                 points: hull.points.len(),
                 facets: hull.facets.len(),
                 queries: asker.queries,
+                polar_solves,
                 tied,
             });
         }
@@ -503,6 +496,13 @@ mod tests {
             let h = (0..6).map(|i| (a[i] * z[i]).powi(2)).sum::<f64>().sqrt();
             (h, std::array::from_fn(|i| a[i] * a[i] * z[i] / h))
         }
+
+        /// The polar set `{y : |a y| <= 1}` is farthest along `z` at `y = (z / a^2) / |z / a|`.
+        fn polar_support(&mut self, z: &V6) -> Option<V6> {
+            let a = self.0;
+            let len = (0..6).map(|i| (z[i] / a[i]).powi(2)).sum::<f64>().sqrt();
+            Some(std::array::from_fn(|i| z[i] / (a[i] * a[i]) / len))
+        }
     }
 
     const AXES: [f64; 6] = [3.0, 2.5, 1.2, 4.0, 1.7, 2.0];
@@ -520,29 +520,52 @@ mod tests {
         }
     }
 
-    /// The walk along the polar set's boundary lowers the support value towards the least
-    /// semi-axis, never past it, and the value it returns is the support value in the direction
-    /// it returns.
+    /// The ascent through the polar set's farthest points lowers the support value towards the
+    /// least semi-axis, never past it, and the value it returns is the support value in the
+    /// direction it returns.
     #[test]
-    fn the_descent_lowers_the_support_value_and_keeps_it_a_bound() {
+    fn the_ascent_lowers_the_support_value_and_keeps_it_a_bound() {
         let mut q = Ellipsoid(AXES);
         for tilt in [0.05, 0.2, 0.6] {
             // The least axis turned by `tilt` towards the second least.
             let mut n = [0.0; 6];
             (n[2], n[4]) = (f64::cos(tilt), f64::sin(tilt));
-            let (h0, w) = q.support(&n);
+            let (h0, _) = q.support(&n);
             let mut asker = Asker {
                 q: &mut q,
                 queries: 0,
             };
-            let (h, d) = descend(&mut asker, (h0, n), w);
+            let ((h, d), solves) = ascend(&mut asker, (h0, n), 1e-3);
+            assert!((1..=ASCENT_STEPS).contains(&solves));
             assert!(
                 h < h0 && h >= 1.2 * (1.0 - 1e-12),
                 "tilt {tilt}: {h0} -> {h}"
             );
+            // The power iteration on diag(1 / a^2) converges to the least axis.
+            assert!(h <= 1.2 * (1.0 + 1e-3), "tilt {tilt}: {h}");
             assert!((norm(&d) - 1.0).abs() < 1e-12);
             let (hd, _) = q.support(&d);
             assert!((hd - h).abs() <= 1e-12 * h, "{hd} {h}");
         }
+    }
+
+    /// Without polar support points the ascent leaves the bound as it is.
+    #[test]
+    fn the_ascent_without_polar_points_keeps_the_bound() {
+        struct Plain(Ellipsoid);
+        impl Support for Plain {
+            fn support(&mut self, z: &V6) -> (f64, V6) {
+                self.0.support(z)
+            }
+        }
+        let mut q = Plain(Ellipsoid(AXES));
+        let n = [0.6, 0.0, 0.8, 0.0, 0.0, 0.0];
+        let (h0, _) = q.support(&n);
+        let mut asker = Asker {
+            q: &mut q,
+            queries: 0,
+        };
+        let ((h, d), _) = ascend(&mut asker, (h0, n), 1e-3);
+        assert_eq!((h, d), (h0, n));
     }
 }

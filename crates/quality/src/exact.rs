@@ -19,7 +19,8 @@ use crate::epa::{Depth, Support, depth};
 use crate::hull::V6;
 use crate::linear::{dual_of, scale, wrench_of};
 use crate::{QualityError, Work, length_of};
-use sfc_core::{Contact, Wrench};
+use sfc_core::{Contact, Distributor, Wrench};
+use sfc_socp::{Native, NativeSettings};
 
 /// Points of the expanding polytope before [`exact`] gives up.
 pub const MAX_POINTS: usize = 200_000;
@@ -49,10 +50,13 @@ pub struct ExactQ1 {
     pub work: Work,
 }
 
-/// The support function of the exact wrench space in the scaled rows.
+/// The support function of the exact wrench space in the scaled rows, and its polar set's
+/// farthest points by the exact problem's solver.
 pub(crate) struct Exact<'a> {
     contacts: &'a [Contact],
     d: V6,
+    /// The exact problem's solver, made at the first polar support point asked for.
+    solver: Option<Native>,
 }
 
 impl<'a> Exact<'a> {
@@ -60,6 +64,7 @@ impl<'a> Exact<'a> {
         Exact {
             contacts,
             d: scale(length),
+            solver: None,
         }
     }
 }
@@ -78,6 +83,27 @@ impl Support for Exact<'_> {
             }
         }
         (best, point)
+    }
+
+    /// The exact problem's optimal dual point for the contact wrench `D^-1 z` (the external
+    /// wrench `-D^-1 z`): a point `u` of the exact polar set maximizing `(D^-1 z)^T u`, that
+    /// is `y = D^-1 u` maximizing `z^T y`. `None` where the solver gives no optimum.
+    fn polar_support(&mut self, z: &V6) -> Option<V6> {
+        let contacts = self.contacts;
+        // A few solves per grasp: no LP start vertices, which cost more than they save here.
+        let settings = NativeSettings {
+            lp_starts: false,
+            ..NativeSettings::default()
+        };
+        let solver = match &mut self.solver {
+            Some(s) => s,
+            None => self
+                .solver
+                .insert(Native::with_settings(contacts.to_vec(), settings).ok()?),
+        };
+        let w = Wrench::from_fn(|i, _| -z[i] / self.d[i]);
+        let u = solver.distribute(&w).ok()?.dual?;
+        Some(std::array::from_fn(|i| u[i] / self.d[i]))
     }
 }
 
@@ -101,6 +127,7 @@ pub fn exact(
             points,
             facets,
             queries,
+            polar_solves,
             ..
         } => ExactQ1 {
             q1_lower: lower,
@@ -113,6 +140,7 @@ pub fn exact(
                 points,
                 facets,
                 queries,
+                solves: polar_solves,
             },
         },
         Depth::Boundary { direction, queries } => ExactQ1 {

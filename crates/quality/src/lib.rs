@@ -87,6 +87,9 @@ pub struct Work {
     pub facets: usize,
     /// Support-function queries.
     pub queries: usize,
+    /// Solves of the exact problem that steered the upper bound of a curved set (its polar
+    /// set's farthest points, see [`exact`]); 0 for a polytope.
+    pub solves: usize,
 }
 
 /// The length `L` of the wrench norm `|(f, m / L)|`: `length` if given (checked), else the

@@ -118,6 +118,7 @@ pub fn linearized(grasp: &Grasp, length: Option<f64>) -> Result<Q1, QualityError
                 points,
                 facets,
                 queries,
+                solves: 0,
             },
         },
         Depth::Boundary { direction, queries } => Q1 {

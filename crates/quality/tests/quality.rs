@@ -126,6 +126,44 @@ fn the_exact_bracket_holds_and_its_upper_point_is_in_the_exact_polar_set() {
     }
 }
 
+/// The exact worst wrench, solved by clarabel (independent of the native solver whose dual
+/// points steer the upper bound): every unit wrench costs at most `1 / Q1`, so `1 / s` of the
+/// worst wrench lies in the bracket; on the flask the upper bound's direction is a fixed point of
+/// the ascent, where `1 / s` is the upper bound itself.
+#[test]
+fn the_exact_worst_wrench_costs_what_the_bracket_says_by_clarabel() {
+    let mut grasps: Vec<(String, Vec<Contact>, bool)> = soft()
+        .iter()
+        .map(|m| (format!("flask {}", m.name()), flask(*m), true))
+        .collect();
+    grasps.extend(
+        closed_cases(12)
+            .into_iter()
+            .map(|c| (c.label, c.contacts, false)),
+    );
+    for (label, contacts, tight) in grasps {
+        let e = sfc_quality::exact(&contacts, None, 1e-3).expect("brackets");
+        if !e.force_closure {
+            continue;
+        }
+        let mut clarabel = sfc_socp::Clarabel::new(contacts.clone()).expect("builds");
+        let s = clarabel.distribute(&e.worst_wrench).expect("balanced").s;
+        // clarabel's optimum to about 1e-8 of s.
+        let q = 1.0 / s;
+        assert!(
+            e.q1_lower <= q * (1.0 + 1e-7) && q <= e.q1_upper * (1.0 + 1e-7),
+            "{label}: 1 / s = {q}, {e:?}"
+        );
+        if tight {
+            assert!(
+                (q / e.q1_upper - 1.0).abs() <= 1e-5,
+                "{label}: 1 / s = {q}, upper {}",
+                e.q1_upper
+            );
+        }
+    }
+}
+
 /// Along nested linearizations (each holding the last one's edges: `J` and `K` doubled), the
 /// linearized Q1 never decreases, and never passes the exact upper bound.
 #[test]
