@@ -129,24 +129,34 @@ impl<D: Distributor + ?Sized> Distributor for Box<D> {
     }
 }
 
-/// How often [`StartChoice`] tries the way it currently judges the slower.
+/// How often [`StartChoice`] tries the way it currently judges the slower, at first.
 pub const EXPLORE: u32 = 16;
 
+/// The longest interval between [`StartChoice`]'s tries of the slower way.
+pub const EXPLORE_MAX: u32 = 128;
+
 /// The choice between a warm start (from the last optimum) and a cold one, by what each has cost:
-/// running means of a method's own work measure (iterations, columns visited), and the slower way
-/// tried every [`EXPLORE`]-th solve, so that a change of regime (a trajectory after unrelated
-/// wrenches, or a grasp where the warm walk wanders) is seen. Deterministic: the same wrenches in
-/// the same order make the same choices.
+/// running means of a method's own work measure (iterations, columns visited). The slower way is
+/// tried after [`EXPLORE`] solves, so that a change of regime (a trajectory after unrelated
+/// wrenches, or a grasp where the warm walk wanders) is seen: a try that costs less than the
+/// chosen way's mean makes it the chosen way at once; one that costs more doubles the interval
+/// before the next try (up to [`EXPLORE_MAX`]), so that a way that keeps losing costs less and
+/// less. Deterministic: the same wrenches in the same order make the same choices.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StartChoice {
     cold_mean: Option<f64>,
     warm_mean: Option<f64>,
     since_other: u32,
+    /// Solves between tries of the slower way (0 before the first: [`EXPLORE`]).
+    interval: u32,
+    /// The way the last solve was started, if it was such a try.
+    trying: Option<bool>,
 }
 
 impl StartChoice {
     /// Whether the next solve starts warm, where a warm start is `possible` at all.
     pub fn warm(&mut self, possible: bool) -> bool {
+        self.trying = None;
         if !possible {
             return false;
         }
@@ -156,8 +166,9 @@ impl StartChoice {
             (Some(_), None) => false,
         };
         self.since_other += 1;
-        if self.since_other >= EXPLORE {
+        if self.since_other >= self.interval.max(EXPLORE) {
             self.since_other = 0;
+            self.trying = Some(!better);
             return !better;
         }
         better
@@ -165,11 +176,20 @@ impl StartChoice {
 
     /// Records what a finished solve cost, started warm or not.
     pub fn record(&mut self, warm: bool, cost: f64) {
-        let mean = if warm {
-            &mut self.warm_mean
+        let tried = self.trying.take() == Some(warm);
+        let (mean, chosen) = if warm {
+            (&mut self.warm_mean, self.cold_mean)
         } else {
-            &mut self.cold_mean
+            (&mut self.cold_mean, self.warm_mean)
         };
+        if tried {
+            if chosen.is_some_and(|c| cost < c) {
+                *mean = Some(cost);
+                self.interval = EXPLORE;
+                return;
+            }
+            self.interval = (self.interval.max(EXPLORE) * 2).min(EXPLORE_MAX);
+        }
         *mean = Some(mean.map_or(cost, |m| 0.8 * m + 0.2 * cost));
     }
 }
@@ -195,6 +215,35 @@ mod tests {
         for _ in 0..5 {
             c.record(true, 1.0);
         }
+        assert!(c.warm(true));
+    }
+
+    #[test]
+    fn a_way_that_keeps_losing_is_tried_less_often_and_one_that_wins_is_chosen_at_once() {
+        let mut c = StartChoice::default();
+        assert!(c.warm(true));
+        c.record(true, 10.0);
+        assert!(!c.warm(true));
+        c.record(false, 4.0);
+        // Each losing try of warm doubles the interval: 16, 32, 64, 128, 128.
+        let mut tries = Vec::new();
+        for i in 1..=500u32 {
+            let warm = c.warm(true);
+            if warm {
+                tries.push(i);
+            }
+            c.record(warm, if warm { 10.0 } else { 4.0 });
+        }
+        let gaps: Vec<u32> = tries.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(tries[0] <= EXPLORE);
+        assert_eq!(&gaps[..4], &[32, 64, 128, 128]);
+        // A try that costs less than cold's mean is chosen from the next solve on.
+        while !c.warm(true) {
+            c.record(false, 4.0);
+        }
+        c.record(true, 1.0);
+        assert!(c.warm(true));
+        c.record(true, 1.0);
         assert!(c.warm(true));
     }
 }

@@ -47,7 +47,7 @@ pub use certificate::{
 };
 pub use contact::{Contact, ContactForce, Model, Vec3, characteristic_length};
 pub use distribution::{
-    Counters, DistributeError, Distribution, Distributor, EXPLORE, StartChoice, Wrench,
+    Counters, DistributeError, Distribution, Distributor, EXPLORE, EXPLORE_MAX, StartChoice, Wrench,
 };
 pub use error::CoreError;
 pub use grasp::{Column, Grasp};

@@ -107,7 +107,7 @@ impl Polar {
     /// test over every column per pivot would cost more than its pricing of one segment). A warm
     /// start far from the last optimum can still cost more than a cold one, so on a large grasp
     /// the method keeps the mean columns visited by warm and by cold solves and starts warm only
-    /// while warm is the cheaper ([`StartChoice`]; the other way is tried every 16th solve).
+    /// while warm is the cheaper ([`StartChoice`]; the other way is tried now and then).
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self
