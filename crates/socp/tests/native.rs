@@ -85,6 +85,32 @@ fn native_equals_clarabel_on_the_agreement_suite_or_its_certificates_say_why() {
     );
 }
 
+/// A ring of contacts solved along a history (seeded hard case 98569): its third wrench, a pure
+/// moment, comes after two whose optima leave the active set far from its own, so that Newton
+/// starts where the residual is mostly the multipliers' (linear, removed whole by one step).
+/// Every answer equals clarabel's.
+#[test]
+fn a_ring_s_wrenches_after_a_history_equal_clarabel() {
+    let case = sfc_scenarios::hard::case(98_569).expect("the case");
+    let mut native = Native::new(case.contacts.clone());
+    let mut clarabel = Clarabel::with_tolerance(case.contacts.clone(), 1e-12).expect("builds");
+    for (i, w) in case.wrenches.iter().enumerate() {
+        let n = native
+            .distribute(w)
+            .unwrap_or_else(|e| panic!("#{i}: native {e}"));
+        let c = clarabel
+            .distribute(w)
+            .unwrap_or_else(|e| panic!("#{i}: clarabel {e}"));
+        verify(&case.contacts, w, &n, Tolerance::default()).unwrap_or_else(|e| panic!("#{i}: {e}"));
+        assert!(
+            (n.s - c.s).abs() <= AGREE * c.s,
+            "#{i}: native {}, clarabel {}",
+            n.s,
+            c.s
+        );
+    }
+}
+
 /// Without the seed LPs' start vertices (`lp_starts: false`, each cold solve from the LP's first
 /// phase) the answers still equal clarabel's, or native's certificate says why.
 #[test]

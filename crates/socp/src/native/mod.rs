@@ -268,7 +268,7 @@ impl Native {
     /// y_last`, `z` a tenth of the way to the cones' centre). Along a trajectory that is near
     /// the next optimum; for unrelated wrenches it is worse than the cold start. So each path
     /// keeps the mean work of both ways and starts warm only while warm solves are the cheaper,
-    /// trying the other way every 16th solve ([`StartChoice`]).
+    /// trying the other way now and then ([`StartChoice`]).
     pub fn warm_start(mut self, warm: bool) -> Self {
         self.warm = warm;
         self

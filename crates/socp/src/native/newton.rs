@@ -18,6 +18,16 @@ const DIVERGED_AT: f64 = 0.5;
 /// See [`DIVERGED_AT`].
 const DIVERGED_FIRST: f64 = 1e-3;
 
+/// Two successive residuals below these are in Newton's quadratic range, where the next one can
+/// be predicted from them (a larger first one can hold a part that is linear in the unknowns, the
+/// multipliers', which one step removes whole and which says nothing of the curvature).
+const QUADRATIC_FROM: f64 = 1e-3;
+/// See [`QUADRATIC_FROM`].
+const QUADRATIC_BELOW: f64 = 1e-6;
+/// A step ends the solve when its next residual is predicted below this fraction of
+/// `newton_tol`.
+const PREDICTED: f64 = 0.1;
+
 impl ActiveSet {
     /// Moves the guess by `t` times the step `delta` (`y` first, then the multipliers at their
     /// `offsets`).
@@ -74,6 +84,8 @@ impl ActiveSet {
         // Once singular, the system's steps are least-norm ones (its degeneracy is the
         // optimum's: elimination would only find the small pivot again).
         let mut singular = false;
+        // The residual before the last full step.
+        let mut previous: Option<f64> = None;
         let mut sys = System::default();
         let s = &self.settings;
         for step in 0..s.max_newton {
@@ -124,6 +136,18 @@ impl ActiveSet {
             }
             taken = 1.0;
             self.apply(g, &offsets, &delta, 1.0);
+            // In the quadratic range (`size_{k+1} = C size_k^2`, `C` read off the last two
+            // residuals of full steps) a step whose next residual is predicted far below the tolerance ends the
+            // solve without the system that would only confirm it: the caller's certificates
+            // judge the answer on the original data either way.
+            if let Some(prev) = previous
+                && prev <= QUADRATIC_FROM
+                && size <= QUADRATIC_BELOW
+                && (size / (prev * prev)) * size * size <= PREDICTED * s.newton_tol
+            {
+                return Some(step + 1);
+            }
+            previous = Some(size);
         }
         None
     }
