@@ -137,10 +137,12 @@ impl ActiveSet {
             taken = 1.0;
             self.apply(g, &offsets, &delta, 1.0);
             // In the quadratic range (`size_{k+1} = C size_k^2`, `C` read off the last two
-            // residuals of full steps) a step whose next residual is predicted far below the tolerance ends the
-            // solve without the system that would only confirm it: the caller's certificates
-            // judge the answer on the original data either way.
+            // residuals of full steps) a step whose next residual is predicted far below the
+            // tolerance ends the solve without the system that would only confirm it: the
+            // caller's certificates judge the answer on the original data either way. Not for
+            // least-norm steps: at a degenerate optimum they need not converge quadratically.
             if let Some(prev) = previous
+                && !singular
                 && prev <= QUADRATIC_FROM
                 && size <= QUADRATIC_BELOW
                 && (size / (prev * prev)) * size * size <= PREDICTED * s.newton_tol
