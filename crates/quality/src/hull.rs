@@ -62,6 +62,8 @@ pub struct Facet {
     pub d: f64,
     /// Removed by a later point.
     pub alive: bool,
+    /// What the last insertion to reach it found of it.
+    mark: Mark,
     /// While a point is inserted: `made[k]`, the new facet on the ridge opposite `v[k]`.
     made: [u32; 6],
 }
@@ -92,8 +94,6 @@ pub struct Hull {
     scale: f64,
     /// Facets alive.
     alive_count: usize,
-    /// Per facet, what the last insertion to classify it found.
-    seen: Vec<Mark>,
     epoch: u32,
     /// Buffers of [`Hull::insert`], kept between insertions.
     visible: Vec<u32>,
@@ -174,7 +174,6 @@ fn plane(p: &[V6; 6], interior: &V6) -> Option<(V6, f64)> {
 pub struct Arena {
     points: Vec<V6>,
     facets: Vec<Facet>,
-    seen: Vec<Mark>,
     visible: Vec<u32>,
     horizon: Vec<(u32, usize)>,
     repointed: Vec<(u32, usize, u32)>,
@@ -192,7 +191,6 @@ impl Hull {
         Arena {
             points: self.points,
             facets: self.facets,
-            seen: self.seen,
             visible: self.visible,
             horizon: self.horizon,
             repointed: self.repointed,
@@ -203,7 +201,6 @@ impl Hull {
     pub fn simplex_in(mut arena: Arena, points: [V6; 7]) -> Result<Hull, Box<(Arena, HullError)>> {
         arena.points.clear();
         arena.facets.clear();
-        arena.seen.clear();
         let interior: V6 = std::array::from_fn(|i| points.iter().map(|p| p[i]).sum::<f64>() / 7.0);
         let mut facets = std::mem::take(&mut arena.facets);
         for omit in 0..7u32 {
@@ -225,16 +222,15 @@ impl Hull {
                 n,
                 d,
                 alive: true,
+                mark: Mark::default(),
                 made: [u32::MAX; 6],
             });
         }
         arena.points.extend_from_slice(&points);
-        arena.seen.resize(facets.len(), Mark::default());
         Ok(Hull {
             alive_count: 7,
             scale: points.iter().map(norm).fold(0.0, f64::max),
             points: arena.points,
-            seen: arena.seen,
             facets,
             interior,
             epoch: 0,
@@ -253,7 +249,7 @@ impl Hull {
 
     /// Whether facet `f` was seen by the insertion of this `epoch`.
     fn is_seen(&self, f: u32, epoch: u32) -> bool {
-        let s = self.seen[f as usize];
+        let s = self.facets[f as usize].mark;
         s.epoch == epoch && s.seen
     }
 
@@ -275,7 +271,6 @@ impl Hull {
             }
             self.points.truncate(points);
             self.facets.truncate(facets);
-            self.seen.truncate(facets);
             self.scale = scale;
         }
         self.repointed = repointed;
@@ -300,8 +295,8 @@ impl Hull {
         visible.clear();
         horizon.clear();
         visible.push(start);
-        let fs = &self.facets[start as usize];
-        self.seen[start as usize] = Mark {
+        let fs = &mut self.facets[start as usize];
+        fs.mark = Mark {
             epoch,
             seen: true,
             seen_around: 0,
@@ -314,21 +309,21 @@ impl Hull {
             i += 1;
             for k in 0..6 {
                 let g = self.facets[f as usize].nbr[k];
-                let mark = &mut self.seen[g as usize];
-                if mark.epoch != epoch {
-                    let fg = &self.facets[g as usize];
+                let fg = &mut self.facets[g as usize];
+                if fg.mark.epoch != epoch {
                     let excess = dot(&fg.n, &p) - fg.d;
-                    *mark = Mark {
+                    fg.mark = Mark {
                         epoch,
                         seen: excess > threshold,
                         seen_around: 0,
                         excess,
                     };
-                    if mark.seen {
+                    if fg.mark.seen {
                         visible.push(g);
                         continue;
                     }
                 }
+                let mark = &mut fg.mark;
                 if !mark.seen {
                     mark.seen_around += 1;
                     horizon.push((f, k));
@@ -343,7 +338,7 @@ impl Hull {
         if others_unseen {
             for &(f, k) in &horizon {
                 let g = self.facets[f as usize].nbr[k];
-                let mark = &mut self.seen[g as usize];
+                let mark = &mut self.facets[g as usize].mark;
                 if !mark.seen && mark.seen_around == 6 {
                     mark.seen = true;
                     visible.push(g);
@@ -359,7 +354,6 @@ impl Hull {
         let first = self.facets.len() as u32;
         let tol = RESIDUAL * self.scale;
         self.facets.reserve(horizon.len());
-        self.seen.reserve(horizon.len());
         for &(f, k) in &horizon {
             let old = &self.facets[f as usize];
             let g = old.nbr[k];
@@ -371,7 +365,7 @@ impl Hull {
             // weights are nonnegative, so it points outwards). Computed from the six points where
             // that loses digits.
             let (nf_, ng) = (&old.n, &self.facets[g as usize].n);
-            let (ef, eg) = (self.seen[f as usize].excess, self.seen[g as usize].excess);
+            let (ef, eg) = (old.mark.excess, self.facets[g as usize].mark.excess);
             let mut n: V6 = std::array::from_fn(|r| -eg * nf_[r] + ef * ng[r]);
             let len = norm(&n);
             let mut plane_of = None;
@@ -405,9 +399,9 @@ impl Hull {
                 n,
                 d,
                 alive: true,
+                mark: Mark::default(),
                 made: [u32::MAX; 6],
             });
-            self.seen.push(Mark::default());
             self.facets[f as usize].made[k] = nf;
             // g's slot back keeps its value: the new facet puts g in slot k, as f did.
             let back = usize::from(back_slot);
