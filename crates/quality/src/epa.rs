@@ -46,7 +46,9 @@ pub trait Support {
     /// The point `y` of `Q`'s polar set `{y : h(y) <= 1}` that maximizes `z^T y` (for a grasp's
     /// wrench space: the optimal dual point of the least normal force that applies the wrench
     /// `z`, LP (24) or its exact cones' form), if this set can give one. It only steers the
-    /// upper bound of a curved set (see [`ascend`]); the bound itself is a support value.
+    /// upper bound of a curved set: `|y| >= z^T y >= 1 / h(z)` for unit `z`, so the support
+    /// value along `y` is at most `h(z)`, and [`depth`] repeats this from each new least
+    /// support value. The bound itself is always a support value.
     fn polar_support(&mut self, _z: &V6) -> Option<V6> {
         None
     }
