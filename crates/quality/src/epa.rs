@@ -62,7 +62,7 @@ pub enum Depth {
         /// The nearest facet's distance.
         lower: f64,
         /// The least support value seen (in a facet's normal, or, on a curved set, in a direction
-        /// reached from one along the polar set's boundary).
+        /// that [`Support::polar_support`] leads to from one).
         upper: f64,
         /// The unit direction whose support value is `upper`.
         normal: V6,
@@ -380,7 +380,6 @@ const ASCENT_GAIN: f64 = 1e-3;
 fn ascend(asker: &mut Asker<'_>, (h, n): (f64, V6), tolerance: f64) -> ((f64, V6), usize) {
     let mut best = (h, n);
     let mut solves = 0;
-
     for _ in 0..ASCENT_STEPS {
         solves += 1;
         let Some(y) = asker.q.polar_support(&best.1) else {
@@ -427,8 +426,8 @@ fn expand(
         if h < upper.0 {
             upper = (h, n);
             // On a curved set the facets' normals only approach the nearest direction; the
-            // support function falls further along `Q`'s polar set (a polytope's facets end on
-            // its nearest one exactly, and need no such step).
+            // support value falls further through the polar set's farthest points (a polytope's
+            // facets end on its nearest one exactly, and need no such step).
             if tolerance > TIE {
                 let solves;
                 (upper, solves) = ascend(asker, upper, tolerance);

@@ -10,10 +10,11 @@
 //!
 //! - its expanding polytope is the hull of such points, an inscribed polytope: its nearest
 //!   facet's distance is `q1_lower`;
-//! - the least support value found, in a facet's unit normal or in a direction reached from one
-//!   along the polar set's boundary (see [`crate::epa`]), is `q1_upper`: for that direction `n`,
-//!   `u = D n / h(n)` is a point of the exact polar set (every contact's load `g_n + h_i(g)` at
-//!   most 1) at distance `1 / h(n)` in the dual norm, which is what bounds Q1 from above.
+//! - the least support value found, in a facet's unit normal or in a direction that the exact
+//!   solver's dual points lead to from one (see [`crate::epa`]), is `q1_upper`: for that
+//!   direction `n`, `u = D n / h(n)` is a point of the exact polar set (every contact's load
+//!   `g_n + h_i(g)` at most 1) at distance `1 / h(n)` in the dual norm, which is what bounds Q1
+//!   from above.
 
 use crate::epa::{Depth, Support, depth};
 use crate::hull::V6;
@@ -89,17 +90,17 @@ impl Support for Exact<'_> {
     /// wrench `-D^-1 z`): a point `u` of the exact polar set maximizing `(D^-1 z)^T u`, that
     /// is `y = D^-1 u` maximizing `z^T y`. `None` where the solver gives no optimum.
     fn polar_support(&mut self, z: &V6) -> Option<V6> {
-        let contacts = self.contacts;
-        // A few solves per grasp: no LP start vertices, which cost more than they save here.
-        let settings = NativeSettings {
-            lp_starts: false,
-            ..NativeSettings::default()
-        };
         let solver = match &mut self.solver {
             Some(s) => s,
-            None => self
-                .solver
-                .insert(Native::with_settings(contacts.to_vec(), settings).ok()?),
+            None => {
+                // A few solves per grasp: no LP start vertices, which cost more than they save.
+                let settings = NativeSettings {
+                    lp_starts: false,
+                    ..NativeSettings::default()
+                };
+                let native = Native::with_settings(self.contacts.to_vec(), settings).ok()?;
+                self.solver.insert(native)
+            }
         };
         let w = Wrench::from_fn(|i, _| -z[i] / self.d[i]);
         let u = solver.distribute(&w).ok()?.dual?;
